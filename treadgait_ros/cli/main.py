@@ -1,0 +1,48 @@
+"""`treadgait` command line: one subcommand a module in treadgait_ros.cli.
+
+Each subcommand module defines `add_parser(subparsers)` (registers its parser and sets
+`func`) and lets `treadgait_ros.errors.TreadgaitError` propagate for bad input; main() turns those into a one-line error and
+exit code 2, never a traceback.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from treadgait_ros.errors import TreadgaitError
+
+# Module names under treadgait_ros.cli, in the order `treadgait --help` lists them.
+SUBCOMMANDS = [
+    "block",
+]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argparse tree of all subcommands."""
+    parser = argparse.ArgumentParser(
+        prog="treadgait",
+        description="Predictive treadmill gait by direct collocation.",
+    )
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for name in SUBCOMMANDS:
+        importlib.import_module(f"treadgait_ros.cli.{name}").add_parser(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the `treadgait` console script; returns the process exit code."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except TreadgaitError as err:
+        print(f"treadgait {args.command}: error: {err}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"treadgait {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

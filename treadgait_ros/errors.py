@@ -1,0 +1,16 @@
+"""Errors reported to users as one clear line (the CLI exits 2, nodes log and keep running).
+
+Every message names the offending value and where it came from.
+"""
+
+
+class TreadgaitError(Exception):
+    """Base of the errors a user can cause and fix."""
+
+
+class InputError(TreadgaitError, ValueError):
+    """A bad value: an argument, a setting, a schedule field, a bound."""
+
+
+class ModelError(TreadgaitError):
+    """A model file that is missing, malformed, or uses an element we do not support."""
