@@ -1,0 +1,208 @@
+"""The collocation core reaches known answers and converges at the order each scheme promises."""
+import casadi as ca
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+from treadgait_ros.collocation import (
+    ConvergenceError,
+    Method,
+    OptimalControlProblem,
+    SolverOptions,
+    Transcription,
+    require_success,
+    solve,
+)
+from treadgait_ros.collocation.schemes import make_scheme
+from treadgait_ros.errors import InputError
+
+SCHEMES = ["trapezoidal", "hermite-simpson", "radau2", "radau"]
+
+
+def double_integrator(implicit=False):
+    """Move 1 m in 1 s from rest to rest with least integral of u^2: u = 6 - 12 t, J = 12."""
+    ocp = OptimalControlProblem("double integrator")
+    x, v = ca.vertsplit(ocp.add_states(["x", "v"], initial=[0.0, 0.0], final=[1.0, 0.0]))
+    u = ocp.add_controls(["u"], -100, 100)
+    ocp.set_final_time(1.0)
+    ocp.set_der(x, v)
+    if implicit:
+        ocp.add_implicit_dynamics(ocp.der(v) - u)
+    else:
+        ocp.set_der(v, u)
+    ocp.add_integral_cost(u**2, "effort")
+    return ocp
+
+
+def linear_quadratic():
+    """min int_0^1 x^2 + u^2, x' = u, x(0) = 1: x = cosh(1 - t)/cosh(1), J = tanh(1)."""
+    ocp = OptimalControlProblem("lq")
+    x = ocp.add_states(["x"], initial=1.0)
+    u = ocp.add_controls(["u"])
+    ocp.set_final_time(1.0)
+    ocp.set_der(x, u)
+    ocp.add_integral_cost(x**2 + u**2, "cost")
+    return ocp
+
+
+def brachistochrone(x_end=2.0, y_end=-1.0, g=9.81):
+    """Fastest slide from (0, 0) to (x_end, y_end) under gravity; free final time."""
+    ocp = OptimalControlProblem("brachistochrone")
+    x, y, v = ca.vertsplit(ocp.add_states(
+        ["x", "y", "v"], initial=[0.0, 0.0, 0.0], final=[x_end, y_end, (-np.inf, np.inf)]))
+    th = ocp.add_controls(["theta"], -np.pi, np.pi, guess=-0.5)
+    ocp.set_final_time(lower=0.1, upper=5.0, guess=1.0)
+    ocp.set_der(ca.vertcat(x, y, v), ca.vertcat(v * ca.cos(th), v * ca.sin(th), -g * ca.sin(th)))
+    ocp.add_cost(ocp.tf, "time")
+    return ocp
+
+
+def brachistochrone_time(x_end=2.0, y_end=-1.0, g=9.81):
+    """Analytic descent time along the cycloid x = r(p - sin p), y = -r(1 - cos p)."""
+    phi = brentq(lambda p: (p - np.sin(p)) / (1 - np.cos(p)) - x_end / -y_end, 1e-3, 2 * np.pi - 1e-3)
+    r = -y_end / (1 - np.cos(phi))
+    return phi * np.sqrt(r / g)
+
+
+@pytest.mark.parametrize("scheme", ["hermite-simpson", "radau"])
+def test_minimum_effort_double_integrator_exact(scheme):
+    sol = require_success(solve(double_integrator(), Method(scheme, 10)))
+    t = sol.time
+    assert sol.objective == pytest.approx(12.0, rel=1e-8)
+    np.testing.assert_allclose(sol["x"], 3 * t**2 - 2 * t**3, atol=1e-8)
+    np.testing.assert_allclose(sol["u"], 6 - 12 * t, atol=1e-6)
+
+
+def test_implicit_dynamics_give_the_explicit_answer():
+    explicit = solve(double_integrator(False), Method("hermite-simpson", 10))
+    implicit = solve(double_integrator(True), Method("hermite-simpson", 10))
+    assert implicit.success and explicit.success
+    np.testing.assert_allclose(implicit["x"], explicit["x"], atol=1e-8)
+    np.testing.assert_allclose(implicit["der_v"] if "der_v" in implicit else implicit.derivatives["v"],
+                               explicit["u"], atol=1e-6)
+
+
+@pytest.mark.parametrize("scheme", SCHEMES)
+def test_error_falls_at_the_promised_order(scheme):
+    """Objective error of the LQ problem against tanh(1) under mesh refinement."""
+    order = make_scheme(scheme).order
+    errors = []
+    for n in (4, 8, 16):
+        sol = require_success(solve(linear_quadratic(), Method(scheme, n), options=SolverOptions(tol=1e-12)))
+        errors.append(abs(sol.objective - np.tanh(1.0)))
+    observed = np.log2(errors[1] / errors[2])
+    assert observed > order - 0.3, f"{scheme}: observed order {observed:.2f}, promised {order}"
+    assert errors[2] < errors[1] < errors[0]
+
+
+@pytest.mark.parametrize("scheme", ["trapezoidal", "hermite-simpson"])
+def test_state_error_order_at_nodes(scheme):
+    order = make_scheme(scheme).order
+    errs = []
+    for n in (8, 16):
+        sol = solve(linear_quadratic(), Method(scheme, n), options=SolverOptions(tol=1e-12))
+        exact = np.cosh(1 - sol.time) / np.cosh(1)
+        errs.append(np.max(np.abs(sol["x"] - exact)))
+    assert np.log2(errs[0] / errs[1]) > order - 0.3
+
+
+@pytest.mark.parametrize("scheme", ["hermite-simpson", "radau"])
+def test_brachistochrone_free_final_time(scheme):
+    sol = require_success(solve(brachistochrone(), Method(scheme, 20)))
+    assert sol.duration == pytest.approx(brachistochrone_time(), rel=1e-5)
+    assert sol["x"][-1] == pytest.approx(2.0) and sol["y"][-1] == pytest.approx(-1.0)
+
+
+def test_path_constraint_and_parameter():
+    """Speed limit as a path constraint; a free parameter (the travel distance) in the cost."""
+    ocp = OptimalControlProblem("limited")
+    x, v = ca.vertsplit(ocp.add_states(["x", "v"], initial=[0.0, 0.0], final=[(-10, 10), 0.0]))
+    u = ocp.add_controls(["u"], -100, 100)
+    d = ocp.add_parameters(["d"], 0.5, 2.0, guess=1.0)
+    ocp.set_final_time(1.0)
+    ocp.set_der(ca.vertcat(x, v), ca.vertcat(v, u))
+    ocp.add_path_constraint(v, -np.inf, 1.2, "speed limit")
+    ocp.add_boundary_constraint(ocp.at_tf(x) - d, 0.0, 0.0, "reach d")
+    ocp.add_integral_cost(u**2, "effort")
+    ocp.add_cost(-40 * d, "reward distance")
+    sol = require_success(solve(ocp, Method("hermite-simpson", 20)))
+    assert sol["v"].max() <= 1.2 + 1e-7
+    assert sol["v"].max() == pytest.approx(1.2, abs=1e-6)  # the limit is active
+    assert sol["x"][-1] == pytest.approx(sol.parameters["d"], abs=1e-8)
+    assert set(sol.costs) == {"effort", "reward distance"}
+    assert sum(sol.costs.values()) == pytest.approx(sol.objective, rel=1e-9)
+
+
+def test_periodicity_pairs_swap_values():
+    """x_a(T) = x_b(0) and x_b(T) = x_a(0) on a rotation: a' = b, b' = -a over T = pi/2."""
+    ocp = OptimalControlProblem("swap")
+    a, b = ca.vertsplit(ocp.add_states(["a", "b"], -2, 2, initial=[(0.5, 0.5), (-2, 2)]))
+    u = ocp.add_controls(["u"], -5, 5)
+    ocp.set_final_time(np.pi / 2)
+    ocp.set_der(ca.vertcat(a, b), ca.vertcat(b, -a + u))
+    ocp.add_periodicity([("a", "b"), ("b", "a")])
+    ocp.add_integral_cost(u**2, "effort")
+    sol = require_success(solve(ocp, Method("hermite-simpson", 20)))
+    assert sol["a"][-1] == pytest.approx(sol["b"][0], abs=1e-8)
+    assert sol["b"][-1] == pytest.approx(sol["a"][0], abs=1e-8)
+
+
+def test_guess_from_coarse_solution_on_finer_mesh():
+    coarse = require_success(solve(brachistochrone(), Method("hermite-simpson", 8)))
+    tr = Transcription(brachistochrone(), Method("radau", 30))
+    w0 = tr.initial_guess(coarse)
+    guess = tr.to_solution(w0)
+    assert guess.duration == pytest.approx(coarse.duration)
+    np.testing.assert_allclose(guess["x"], np.interp(guess.time, coarse.time, coarse["x"]), atol=1e-12)
+    cold = solve(brachistochrone(), Method("radau", 30))
+    warm = solve(brachistochrone(), Method("radau", 30), guess=coarse)
+    assert warm.success and cold.success
+    assert warm.iterations < cold.iterations
+    assert warm.duration == pytest.approx(cold.duration, rel=1e-8)
+
+
+def test_progress_reports_every_iteration_and_can_stop():
+    seen = []
+    sol = solve(brachistochrone(), Method("hermite-simpson", 20), progress=seen.append)
+    assert sol.success
+    assert [i.iteration for i in seen] == list(range(sol.iterations + 1))
+    assert seen[-1].infeasibility < 1e-6 < seen[0].infeasibility
+    stopped = solve(brachistochrone(), Method("hermite-simpson", 20), progress=lambda i: i.iteration >= 2)
+    assert not stopped.success
+    assert stopped.iterations == 2
+    assert "Stop" in stopped.status
+
+
+def test_failure_keeps_the_last_iterate():
+    ocp = OptimalControlProblem("impossible")
+    x, v = ca.vertsplit(ocp.add_states(["x", "v"], initial=[0.0, 0.0], final=[10.0, 0.0]))
+    u = ocp.add_controls(["u"], -1, 1)
+    ocp.set_final_time(1.0)
+    ocp.set_der(ca.vertcat(x, v), ca.vertcat(v, u))
+    ocp.add_integral_cost(u**2)
+    sol = solve(ocp, Method("trapezoidal", 10), options=SolverOptions(max_iter=50))
+    assert not sol.success
+    assert sol.status != "Solve_Succeeded"
+    assert np.all(np.isfinite(sol["x"]))
+    with pytest.raises(ConvergenceError, match="did not converge") as err:
+        require_success(sol)
+    assert err.value.solution is sol
+
+
+def test_bad_input_names_the_value():
+    with pytest.raises(InputError, match="-1"):
+        Transcription(double_integrator(), Method("trapezoidal", -1))
+    with pytest.raises(InputError, match="0"):
+        Transcription(double_integrator(), Method("trapezoidal", 0))
+    with pytest.raises(InputError, match="simpsonn"):
+        Transcription(double_integrator(), Method("simpsonn", 10))
+    ocp = OptimalControlProblem("bad")
+    with pytest.raises(InputError, match="contradictory bounds for x"):
+        ocp.add_states(["x"], lower=1.0, upper=0.0)
+    with pytest.raises(InputError, match="contradictory bounds for y"):
+        ocp.add_states(["y"], lower=0.0, upper=1.0, initial=2.0)
+    with pytest.raises(InputError, match="final time"):
+        ocp.set_final_time(lower=2.0, upper=1.0)
+    ocp.add_states(["z"])
+    with pytest.raises(InputError, match="without dynamics"):
+        Transcription(ocp, Method())

@@ -1,0 +1,154 @@
+"""Solve a transcribed problem with IPOPT, reporting every iteration to a callback.
+
+A solve that does not converge still returns its last iterate, with success False and
+IPOPT's status; callers decide whether that is an error (see `require_success`).
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Callable
+
+import casadi as ca
+import numpy as np
+
+from treadgait_ros.collocation.problem import OptimalControlProblem
+from treadgait_ros.collocation.solution import Solution
+from treadgait_ros.collocation.transcription import Method, Transcription
+from treadgait_ros.errors import InputError, TreadgaitError
+
+
+@dataclass(frozen=True)
+class IterationInfo:
+    """One IPOPT iteration: iteration number (0 = start point), objective, largest
+    constraint violation (in the units of the scaled constraints), seconds since the start."""
+
+    iteration: int
+    objective: float
+    infeasibility: float
+    elapsed_s: float
+
+
+@dataclass(frozen=True)
+class SolverOptions:
+    """IPOPT settings: tolerance, iteration limit, linear solver, IPOPT's own print level
+    (0 = silent) and any further IPOPT options by name."""
+
+    tol: float = 1e-8
+    max_iter: int = 3000
+    linear_solver: str = "mumps"
+    print_level: int = 0
+    extra: dict = field(default_factory=dict)
+
+    def ipopt(self) -> dict:
+        """The option dictionary handed to IPOPT."""
+        if not (self.tol > 0 and np.isfinite(self.tol)):
+            raise InputError(f"solver tolerance must be positive, got {self.tol!r}")
+        if not isinstance(self.max_iter, (int, np.integer)) or self.max_iter < 0:
+            raise InputError(f"max_iter must be a non-negative integer, got {self.max_iter!r}")
+        opts = {"tol": float(self.tol), "max_iter": int(self.max_iter),
+                "linear_solver": self.linear_solver, "print_level": int(self.print_level),
+                "sb": "yes"}
+        opts.update(self.extra)
+        return opts
+
+
+class ConvergenceError(TreadgaitError):
+    """The solver stopped without success; `solution` holds its last iterate."""
+
+    def __init__(self, message: str, solution: Solution):
+        super().__init__(message)
+        self.solution = solution
+
+
+class _IterationCallback(ca.Callback):
+    """CasADi iteration callback: computes the constraint violation and calls `report`.
+    A report that returns True asks IPOPT to stop."""
+
+    def __init__(self, nx: int, ng: int, lbg, ubg, report: Callable[[IterationInfo], bool | None]):
+        ca.Callback.__init__(self)
+        self.nx, self.ng = nx, ng
+        self.lbg, self.ubg = np.asarray(lbg), np.asarray(ubg)
+        self.report = report
+        self.iteration = 0
+        self.start = time.perf_counter()
+        self.construct("iteration_callback", {})
+
+    def get_n_in(self):
+        return ca.nlpsol_n_out()
+
+    def get_n_out(self):
+        return 1
+
+    def get_name_in(self, i):
+        return ca.nlpsol_out(i)
+
+    def get_name_out(self, i):
+        return "ret"
+
+    def get_sparsity_in(self, i):
+        name = ca.nlpsol_out(i)
+        if name == "f":
+            return ca.Sparsity.scalar()
+        if name in ("x", "lam_x"):
+            return ca.Sparsity.dense(self.nx)
+        if name in ("g", "lam_g"):
+            return ca.Sparsity.dense(self.ng)
+        return ca.Sparsity(0, 0)
+
+    def eval(self, arg):
+        g = np.asarray(arg[ca.nlpsol_out().index("g")]).ravel()
+        viol = np.maximum(np.maximum(self.lbg - g, g - self.ubg), 0.0)
+        info = IterationInfo(
+            iteration=self.iteration,
+            objective=float(arg[ca.nlpsol_out().index("f")]),
+            infeasibility=float(viol.max()) if viol.size else 0.0,
+            elapsed_s=time.perf_counter() - self.start,
+        )
+        self.iteration += 1
+        stop = bool(self.report(info))
+        return [1 if stop else 0]
+
+
+def solve_transcription(tr: Transcription, guess: Solution | None = None,
+                        options: SolverOptions | None = None,
+                        progress: Callable[[IterationInfo], bool | None] | None = None) -> Solution:
+    """Solve one Transcription from a guess; returns the solution (last iterate on failure)."""
+    options = options or SolverOptions()
+    opts = {"ipopt": options.ipopt(), "print_time": False, "error_on_fail": False}
+    callback = None
+    if progress is not None:
+        callback = _IterationCallback(tr.w.numel(), tr.g.numel(), tr.lbg, tr.ubg, progress)
+        opts["iteration_callback"] = callback
+    nlp = {"x": tr.w, "f": tr.objective, "g": tr.g}
+    solver = ca.nlpsol(f"solver_{tr.ocp.name}".replace(" ", "_"), "ipopt", nlp, opts)
+    w0 = tr.initial_guess(guess)
+    start = time.perf_counter()
+    result = solver(x0=w0, lbx=tr.lbw, ubx=tr.ubw, lbg=tr.lbg, ubg=tr.ubg)
+    elapsed = time.perf_counter() - start
+    stats = solver.stats()
+    w = np.asarray(result["x"]).ravel()
+    sol = tr.to_solution(w)
+    sol.objective = float(result["f"])
+    sol.iterations = int(stats.get("iter_count", 0))
+    sol.status = str(stats.get("return_status", "unknown"))
+    sol.success = bool(stats.get("success", False))
+    sol.solve_time_s = elapsed
+    sol.meta["ipopt_tol"] = options.tol
+    return sol
+
+
+def solve(ocp: OptimalControlProblem, method: Method | None = None, guess: Solution | None = None,
+          options: SolverOptions | None = None,
+          progress: Callable[[IterationInfo], bool | None] | None = None) -> Solution:
+    """Transcribe and solve in one call."""
+    return solve_transcription(Transcription(ocp, method or Method()), guess, options, progress)
+
+
+def require_success(solution: Solution) -> Solution:
+    """The solution if it converged, else ConvergenceError carrying its last iterate."""
+    if not solution.success:
+        raise ConvergenceError(
+            f"problem {solution.meta.get('problem', '?')!r} did not converge: IPOPT status "
+            f"{solution.status!r} after {solution.iterations} iterations", solution)
+    return solution
