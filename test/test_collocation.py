@@ -78,8 +78,7 @@ def test_implicit_dynamics_give_the_explicit_answer():
     implicit = solve(double_integrator(True), Method("hermite-simpson", 10))
     assert implicit.success and explicit.success
     np.testing.assert_allclose(implicit["x"], explicit["x"], atol=1e-8)
-    np.testing.assert_allclose(implicit["der_v"] if "der_v" in implicit else implicit.derivatives["v"],
-                               explicit["u"], atol=1e-6)
+    np.testing.assert_allclose(implicit["der(v)"], explicit["u"], atol=1e-6)
 
 
 @pytest.mark.parametrize("scheme", SCHEMES)

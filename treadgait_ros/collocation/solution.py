@@ -13,9 +13,15 @@ import numpy as np
 from treadgait_ros.errors import InputError
 
 
+def der_name(state: str) -> str:
+    """Series name of the time derivative of a state whose dynamics are implicit."""
+    return f"der({state})"
+
+
 @dataclass
 class Solution:
-    """time: (n,) s; states/controls/derivatives: name -> (n,) arrays; parameters: name -> float.
+    """time: (n,) s; states/controls/derivatives: name -> (n,) arrays (derivatives named
+    der_name(state)); parameters: name -> float.
 
     objective: the NLP objective; costs: value of each named cost term; iterations, status
     (IPOPT's return status), success, solve_time_s (wall time of the NLP solve, s);

@@ -15,7 +15,7 @@ import numpy as np
 
 from treadgait_ros.collocation.problem import OptimalControlProblem
 from treadgait_ros.collocation.schemes import Scheme, make_scheme
-from treadgait_ros.collocation.solution import Solution
+from treadgait_ros.collocation.solution import Solution, der_name
 from treadgait_ros.errors import InputError
 
 
@@ -259,8 +259,8 @@ class Transcription:
             return np.full(self.n_points, ocp.variable(name).default_guess())
 
         def derivative(name):
-            if name in values and guess is not None and name in guess.derivatives:
-                return values[name]
+            if der_name(name) in values:
+                return values[der_name(name)]
             src = state_or_control(name)
             return np.gradient(src, time) if np.ptp(src) > 0 else np.zeros(self.n_points)
 
@@ -292,7 +292,7 @@ class Transcription:
             time=time,
             states=series("X", [v.name for v in self.states]),
             controls=series("U", [v.name for v in self.controls]),
-            derivatives=series("XD", self.implicit),
+            derivatives=series("XD", [der_name(n) for n in self.implicit]),
             parameters={v.name: float(blk["P"][i, 0] * v.scale) for i, v in enumerate(self.params)},
             costs={name: float(c) for (_, name), c in zip(ocp.costs, costs)},
             meta={"problem": ocp.name, "scheme": self.scheme.name,
@@ -317,7 +317,7 @@ class Transcription:
         out = fn.map(n)(
             rows([v.name for v in self.states], solution.states),
             rows([v.name for v in self.controls], solution.controls),
-            rows(self.implicit, solution.derivatives),
+            rows([der_name(n) for n in self.implicit], solution.derivatives),
             np.repeat(np.array([[solution.parameters[v.name]] for v in self.params]).reshape(-1, 1), n, 1),
             solution.time.reshape(1, -1),
             np.full((1, n), solution.duration),

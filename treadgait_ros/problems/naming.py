@@ -1,0 +1,37 @@
+"""OpenSim names of the unknowns, so solutions open in OpenSim and Moco as they are.
+
+Coordinate values and speeds are `/jointset/<joint>/<coordinate>/value|speed`; controls of
+actuators and muscles that the model owns directly are `/<name>`; muscle activations are
+`/<muscle>/activation`.
+"""
+from __future__ import annotations
+
+from treadgait_ros.errors import InputError
+
+
+def coordinate_joints(model) -> dict[str, str]:
+    """Coordinate name -> name of the joint that owns it."""
+    return {c.name: j.name for j in model.spec.joints for c in j.coordinates}
+
+
+def value_path(model, coordinate: str) -> str:
+    """State name of a coordinate's value (rad or m)."""
+    joints = coordinate_joints(model)
+    if coordinate not in joints:
+        raise InputError(f"model {model.name!r} has no coordinate {coordinate!r}")
+    return f"/jointset/{joints[coordinate]}/{coordinate}/value"
+
+
+def speed_path(model, coordinate: str) -> str:
+    """State name of a coordinate's speed (rad/s or m/s)."""
+    return value_path(model, coordinate)[: -len("value")] + "speed"
+
+
+def control_path(name: str) -> str:
+    """Control name of an actuator or muscle excitation."""
+    return f"/{name}"
+
+
+def activation_path(muscle: str) -> str:
+    """State name of a muscle's activation."""
+    return f"/{muscle}/activation"
