@@ -1,0 +1,1 @@
+"""Timing studies (run as modules: `.venv/bin/python -m benchmarks.<name>`)."""

@@ -1,0 +1,119 @@
+"""The CasADi model against OpenSim 4.6 (run in .venv-opensim, one process per batch).
+
+Tolerances are those of issue 3; see treadgait_ros/oracle/compare.py for the error
+definitions and models/paths.py for the conditional-point smoothing.
+"""
+import json
+
+import numpy as np
+import pytest
+
+from treadgait_ros.cli.main import main
+from treadgait_ros.models import GAIT_MODEL, ModelEdits, load_model
+from treadgait_ros.oracle.compare import compare
+from treadgait_ros.oracle.runner import OracleError, opensim_python, run_opensim
+
+pytestmark = pytest.mark.opensim
+
+REPO_DATA = GAIT_MODEL.parents[1]
+BLOCK = REPO_DATA / "block" / "block_on_belt.osim"
+
+
+@pytest.fixture(scope="module", autouse=True)
+def need_opensim():
+    try:
+        opensim_python()
+    except OracleError as err:
+        pytest.skip(str(err))
+
+
+@pytest.fixture(scope="module")
+def gait_report():
+    return compare(load_model(GAIT_MODEL), GAIT_MODEL, 200, 0)["quantities"]
+
+
+def test_gait_generalized_forces_match(gait_report):
+    err = gait_report["generalized_forces"]
+    assert err["count"] == 200 * 10
+    assert err["max_rel"] < 1e-6 or err["max_abs"] < 1e-6
+
+
+def test_gait_mass_and_com_match(gait_report):
+    assert gait_report["total_mass"]["max_abs"] < 1e-9
+    assert gait_report["com_position"]["max_abs"] < 1e-9
+    assert gait_report["com_velocity"]["max_abs"] < 1e-9
+
+
+def test_gait_contact_forces_match_ground_and_moving_belt(gait_report):
+    for name in ("contact_force", "contact_torque", "contact_force_moving_belt"):
+        assert gait_report[name]["count"] == 200 * 4 * 3
+        assert gait_report[name]["max_rel"] < 1e-6, name
+
+
+def test_gait_muscle_geometry_within_issue_tolerances(gait_report):
+    assert gait_report["muscle_tendon_length"]["max_abs"] < 1e-3
+    assert gait_report["moment_arm"]["max_abs"] < 2e-3
+    # Away from conditional-point switches the smoothing vanishes.
+    assert gait_report["muscle_tendon_length_far_from_switch"]["max_abs"] < 1e-7
+    assert gait_report["moment_arm_far_from_switch"]["max_abs"] < 1e-6
+    assert gait_report["muscle_tendon_velocity_far_from_switch"]["max_abs"] < 1e-6
+    assert gait_report["muscle_tendon_length_near_switch"]["count"] > 0
+
+
+def test_gait_muscle_forces_and_activation(gait_report):
+    assert gait_report["muscle_force_far_from_switch"]["max_rel"] < 1e-6
+    # At a switch OpenSim's length jumps (0.36 mm for the gastrocnemius); any continuous
+    # path is off by half of it there, which moves the force by about 1 %.
+    assert gait_report["muscle_force"]["max_rel"] < 0.02
+    assert gait_report["activation_rate"]["max_rel"] < 1e-9
+
+
+def test_block_model_without_muscles_matches():
+    report = compare(load_model(BLOCK), BLOCK, 200, 1)["quantities"]
+    assert report["muscle_force"]["count"] == 0
+    assert report["generalized_forces"]["max_rel"] < 1e-6
+    for name in ("contact_force", "contact_torque", "contact_force_moving_belt"):
+        assert report[name]["max_rel"] < 1e-6, name
+    assert report["total_mass"]["max_abs"] < 1e-12
+
+
+def test_rotated_frames_moving_points_and_tilted_half_space_match(repo):
+    path = repo / "test" / "data" / "two_link_arm.osim"
+    report = compare(load_model(path), path, 200, 2)["quantities"]
+    assert report["generalized_forces"]["max_rel"] < 1e-6
+    assert report["contact_force"]["max_rel"] < 1e-6
+    assert report["contact_torque"]["max_rel"] < 1e-6
+    assert report["muscle_tendon_length_far_from_switch"]["max_abs"] < 1e-8
+    assert report["moment_arm_far_from_switch"]["max_abs"] < 1e-6
+    assert report["muscle_force_far_from_switch"]["max_rel"] < 1e-5
+
+
+def test_edits_reach_every_function(repo):
+    edits = ModelEdits.from_yaml(repo / "config" / "model_edits_example.yaml")
+    model = load_model(GAIT_MODEL, edits)
+    assert model.total_mass == pytest.approx(62 * 1.1)
+    report = compare(model, GAIT_MODEL, 30, 3)["quantities"]
+    assert report["total_mass"]["max_abs"] < 1e-9
+    assert report["generalized_forces"]["max_rel"] < 1e-6
+    assert report["muscle_force_far_from_switch"]["max_rel"] < 1e-4
+
+
+def test_model_check_cli_json(capsys):
+    assert main(["model-check", "--model", str(BLOCK), "--states", "5", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["states"] == 5
+    for name in ("generalized_forces", "muscle_tendon_length", "moment_arm", "muscle_force",
+                 "contact_force"):
+        assert set(out["quantities"][name]) >= {"max_abs", "max_rel"}
+    assert out["quantities"]["contact_force"]["max_rel"] < 1e-6
+
+
+def test_moving_points_freeze_outside_the_coordinate_range(repo):
+    """OpenSim clamps a MovingPathPoint's coordinate to its range; so do we (lengths)."""
+    path = repo / "test" / "data" / "two_link_arm.osim"
+    model = load_model(path)
+    q = np.array([[0.3, -0.3], [-0.5, -0.1], [1.0, 0.0]])  # elbow range starts at 0
+    ref = run_opensim(path, model.coordinate_names, model.muscle_names, model.contact_names,
+                      ["muscle_tendon_length"], q)
+    ours = np.array(model.muscle_tendon_lengths.map(3)(q.T)).T
+    assert np.allclose(ours, ref["muscle_tendon_length"], atol=1e-12)

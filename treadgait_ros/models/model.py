@@ -1,0 +1,187 @@
+"""class Model: a planar OpenSim model as CasADi functions (API in models/__init__.py)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+from treadgait_ros.errors import InputError
+from treadgait_ros.models import contact, muscle, paths
+from treadgait_ros.models.edits import ModelEdits
+from treadgait_ros.models.multibody import Multibody
+from treadgait_ros.models.osim_reader import read_osim
+from treadgait_ros.models.spec import GROUND, ModelSpec
+
+# Common-subexpression elimination: about 25 % fewer SX instructions for the residual.
+FUNCTION_OPTIONS = {"cse": True}
+# The Moco 2D walking model bundled with the package (Apache-2.0, see its NOTICE).
+GAIT_MODEL = Path(__file__).resolve().parents[1] / "data" / "moco2d" / "2D_gait.osim"
+
+
+def load_model(path: str | Path, edits: ModelEdits | None = None) -> "Model":
+    """Read an .osim file, apply `edits`, and build its CasADi functions."""
+    spec = read_osim(path)
+    return Model(edits.apply(spec) if edits is not None else spec, edits or ModelEdits())
+
+
+class Model:
+    """CasADi functions of one planar model (SX inside; call on numbers, SX or MX)."""
+
+    def __init__(self, spec: ModelSpec, edits: ModelEdits | None = None):
+        self.spec = spec
+        self.edits = edits or ModelEdits()
+        self.name = spec.name
+        self.mb = mb = Multibody(spec)
+        self.coordinate_names = list(mb.coordinate_names)
+        self.body_names = [b.name for b in spec.bodies]
+        self.muscles = spec.muscles
+        self.muscle_names = [m.name for m in spec.muscles]
+        self.actuator_names = [a.name for a in spec.actuators]
+        self.contact_names = [c.name for c in spec.contacts]
+        self.nq, self.n_muscles = mb.nq, len(self.muscle_names)
+        self.n_actuators, self.n_contacts = len(self.actuator_names), len(self.contact_names)
+        self.total_mass = mb.total_mass
+        self.gravity = mb.gravity.copy()
+        self.actuator_optimal_force = np.array([a.optimal_force for a in spec.actuators])
+        self.actuator_control_bounds = (np.array([a.min_control for a in spec.actuators]),
+                                        np.array([a.max_control for a in spec.actuators]))
+        self.muscle_control_bounds = (np.array([m.min_control for m in spec.muscles]),
+                                      np.array([m.max_control for m in spec.muscles]))
+        self._build()
+
+    # --- lookups ---------------------------------------------------------------------
+    def _coordinate(self, name: str):
+        for c in self.spec.coordinates:
+            if c.name == name:
+                return c
+        raise InputError(f"unknown coordinate {name!r} in model '{self.name}' "
+                         f"(coordinates: {', '.join(self.coordinate_names)})")
+
+    def coordinate_range(self, name: str) -> tuple[float, float]:
+        """(lo, hi) of a coordinate [rad or m], as in the .osim file."""
+        return self._coordinate(name).range
+
+    def coordinate_default(self, name: str) -> float:
+        """Default value of a coordinate [rad or m]."""
+        return self._coordinate(name).default_value
+
+    def _check_body(self, body: str) -> None:
+        if body != GROUND and body not in self.body_names:
+            raise InputError(f"unknown body {body!r} in model '{self.name}' "
+                             f"(bodies: {', '.join(self.body_names)})")
+
+    # --- functions -------------------------------------------------------------------
+    def point_position(self, body: str, point_in_body) -> ca.Function:
+        """Function q -> ground position (3,) [m] of a point fixed in `body`."""
+        self._check_body(body)
+        p = self.mb.point_expr(body, point_in_body)
+        return ca.Function("point_position", [self.mb.q], [p], ["q"], ["position"])
+
+    def point_velocity(self, body: str, point_in_body) -> ca.Function:
+        """Function (q, qd) -> ground velocity (3,) [m/s] of a point fixed in `body`."""
+        self._check_body(body)
+        v = self.mb.velocity_expr(self.mb.point_expr(body, point_in_body))
+        return ca.Function("point_velocity", [self.mb.q, self.mb.qd], [v], ["q", "qd"],
+                           ["velocity"])
+
+    def _build(self) -> None:
+        mb, spec = self.mb, self.spec
+        q, qd, qdd = mb.q, mb.qd, mb.qdd
+        a = ca.SX.sym("a", self.n_muscles)
+        e = ca.SX.sym("e", self.n_muscles)
+        u = ca.SX.sym("u", self.n_actuators)
+        vb = ca.SX.sym("belt_velocity")
+
+        def fn(name, inputs, outputs, names_in, names_out):
+            return ca.Function(name, inputs, outputs, names_in, names_out, FUNCTION_OPTIONS)
+
+        tau = mb.inverse_dynamics_expr()
+        self.generalized_forces = fn("generalized_forces", [q, qd, qdd], [tau],
+                                     ["q", "qd", "qdd"], ["tau"])
+        com = mb.system_com_expr()
+        self.com_position = fn("com_position", [q], [com], ["q"], ["com"])
+        self.com_velocity = fn("com_velocity", [q, qd], [mb.velocity_expr(com)], ["q", "qd"],
+                               ["com_velocity"])
+        self.body_poses = fn("body_poses", [q], [mb.body_pose_expr()], ["q"], ["poses"])
+        self.body_origins = fn("body_origins", [q], [ca.horzcat(*[
+            mb.poses[b].origin for b in self.body_names])], ["q"], ["origins"])
+        self.kinetic_energy = fn("kinetic_energy", [q, qd], [mb.kinetic_energy_expr()],
+                                 ["q", "qd"], ["energy"])
+        self.potential_energy = fn("potential_energy", [q], [mb.potential_energy_expr()],
+                                   ["q"], ["energy"])
+
+        # Muscles.
+        q_default = [c.default_value for c in spec.coordinates]
+        self.path_widths = [paths.switch_widths(mb, m.path, q_default) for m in spec.muscles]
+        lengths = ca.vertcat(*[paths.path_length_expr(mb, m.path, w)
+                               for m, w in zip(spec.muscles, self.path_widths)]) \
+            if spec.muscles else ca.SX(0, 1)
+        dl_dq = ca.jacobian(lengths, q)
+        speeds = ca.mtimes(dl_dq, qd)
+        forces = ca.vertcat(*[muscle.tendon_force_expr(m, a[i], lengths[i], speeds[i])
+                              for i, m in enumerate(spec.muscles)]) if spec.muscles else ca.SX(0, 1)
+        rates = ca.vertcat(*[muscle.activation_rate_expr(m, e[i], a[i])
+                             for i, m in enumerate(spec.muscles)]) if spec.muscles else ca.SX(0, 1)
+        tau_muscles = -ca.mtimes(dl_dq.T, forces) if spec.muscles else ca.SX.zeros(self.nq)
+        self.muscle_tendon_lengths = fn("muscle_tendon_lengths", [q], [lengths], ["q"], ["lmt"])
+        self.muscle_tendon_velocities = fn("muscle_tendon_velocities", [q, qd], [speeds],
+                                           ["q", "qd"], ["vmt"])
+        self.moment_arms = fn("moment_arms", [q], [-dl_dq], ["q"], ["moment_arms"])
+        self.muscle_forces = fn("muscle_forces", [a, q, qd], [forces], ["a", "q", "qd"],
+                                ["tendon_force"])
+        self.activation_rate = fn("activation_rate", [e, a], [rates], ["e", "a"], ["adot"])
+        self.muscle_generalized_forces = fn("muscle_generalized_forces", [a, q, qd],
+                                            [tau_muscles], ["a", "q", "qd"], ["tau"])
+
+        # Actuators.
+        tau_act = ca.SX.zeros(self.nq)
+        for i, act in enumerate(spec.actuators):
+            k = mb.coordinate_index(act.coordinate)
+            tau_act[k] += act.optimal_force * u[i]
+        self.actuator_generalized_forces = fn("actuator_generalized_forces", [u], [tau_act],
+                                              ["u"], ["tau"])
+
+        # Contacts.
+        spheres = {s.name: s for s in spec.spheres}
+        half_spaces = {h.name: h for h in spec.half_spaces}
+        self.contact_spheres = tuple(spheres[c.sphere] for c in spec.contacts)
+        c_forces, c_points, centres = [], [], []
+        tau_contact = ca.SX.zeros(self.nq)
+        for c in spec.contacts:
+            sphere = spheres[c.sphere]
+            force, point = contact.contact_expr(mb, c, sphere, half_spaces[c.half_space], vb)
+            c_forces.append(force)
+            c_points.append(point)
+            centres.append(mb.point_expr(sphere.frame, sphere.location))
+            tau_contact += mb.wrench_generalized_forces(sphere.frame, force, point)
+            hs_frame = half_spaces[c.half_space].offset.frame
+            if hs_frame != GROUND:
+                tau_contact += mb.wrench_generalized_forces(hs_frame, -force, point)
+        stack = (lambda cols: ca.horzcat(*cols)) if spec.contacts else (lambda cols: ca.SX(3, 0))
+        self.contact_forces = fn("contact_forces", [q, qd, vb], [stack(c_forces), stack(c_points)],
+                                 ["q", "qd", "belt_velocity"], ["force", "point"])
+        self.contact_sphere_centres = fn("contact_sphere_centres", [q], [stack(centres)], ["q"],
+                                         ["centres"])
+        self.contact_generalized_forces = fn("contact_generalized_forces", [q, qd, vb],
+                                             [tau_contact], ["q", "qd", "belt_velocity"], ["tau"])
+
+        residual = tau_muscles + tau_act + tau_contact - tau
+        self.dynamics_residual = fn("dynamics_residual", [q, qd, qdd, a, u, vb], [residual],
+                                    ["q", "qd", "qdd", "a", "u", "belt_velocity"], ["residual"])
+
+    def exact_muscle_tendon_lengths(self) -> ca.Function:
+        """Function q -> OpenSim's non-smooth lengths (hard conditional-point switches),
+        to measure the smoothing error of muscle_tendon_lengths."""
+        lengths = [paths.path_length_expr(self.mb, m.path) for m in self.spec.muscles]
+        out = ca.vertcat(*lengths) if lengths else ca.SX(0, 1)
+        return ca.Function("exact_muscle_tendon_lengths", [self.mb.q], [out], ["q"], ["lmt"])
+
+    def conditional_switches(self) -> list[tuple[str, str, float, float]]:
+        """(muscle, coordinate, value, ramp width) of every smoothed end of a conditional
+        point's range (ends outside the coordinate's range are not smoothed, see
+        models/paths.py)."""
+        return [(m.name, p.coordinate, bound, width)
+                for m, widths in zip(self.spec.muscles, self.path_widths)
+                for p, w in zip(m.path, widths) if p.kind == "conditional"
+                for bound, width in zip(p.active_range, w) if width is not None]

@@ -1,0 +1,191 @@
+"""OpenSim 4.6 oracle worker: run by .venv-opensim's python, imports only opensim and numpy.
+
+    python opensim_worker.py REQUEST.npz RESULT.npz
+
+REQUEST.npz holds `settings` (a JSON string: model path, edits, quantities, timing_repeats)
+and the states as arrays with one row per state, coordinates in the order of
+`settings["coordinate_names"]` and muscles in `settings["muscle_names"]`:
+q, qd, qdd [rad, m, /s, /s^2], a (activations), e (excitations), and optionally
+contact_qd (speeds at which the contact forces are evaluated a second time).
+RESULT.npz holds one array per computed quantity (same orders; contacts in
+`settings["contact_names"]`), and `error` (a string) if something failed.
+Quantities: generalized_forces (gravity only, all forces off), muscle_tendon_length,
+muscle_tendon_velocity, moment_arm (N, muscles, coordinates), muscle_force (tendon force),
+activation_rate, contact_force and contact_torque on the sphere's body (N, contacts, 3;
+torque about the body origin, ground frame), com_position, com_velocity, total_mass,
+inverse_dynamics_seconds (mean wall time of one InverseDynamicsSolver.solve).
+"""
+import json
+import sys
+import time
+import traceback
+
+import numpy as np
+import opensim as osim
+
+
+def _muscles(model):
+    """Muscles by name, wherever they live (ForceSet or the model's components)."""
+    found = {}
+    for comp in model.getComponentsList():
+        muscle = osim.Muscle.safeDownCast(comp)
+        if muscle is not None:
+            found[muscle.getName()] = muscle
+    return found
+
+
+def _apply_edits(model, edits):
+    muscles = _muscles(model)
+    for name, factor in edits.get("muscle_force_scale", {}).items():
+        muscle = muscles[name]
+        muscle.setMaxIsometricForce(muscle.getMaxIsometricForce() * factor)
+    scale = edits.get("mass_scale", 1.0)
+    if scale != 1.0:
+        for i in range(model.getBodySet().getSize()):
+            body = model.getBodySet().get(i)
+            body.setMass(body.getMass() * scale)
+            inertia = body.getInertia()
+            m, p = inertia.getMoments(), inertia.getProducts()
+            body.setInertia(osim.Inertia(m.get(0) * scale, m.get(1) * scale, m.get(2) * scale,
+                                         p.get(0) * scale, p.get(1) * scale, p.get(2) * scale))
+
+
+def _u_index(model, state, coords):
+    """Index in the state's U vector of each coordinate's speed."""
+    index = []
+    for c in coords:
+        for other in coords:
+            other.setSpeedValue(state, 0.0)
+        c.setSpeedValue(state, 1.0)
+        u = state.getU()
+        index.append(int(np.argmax([abs(u.get(i)) for i in range(u.size())])))
+    return index
+
+
+def _contacts(model, names):
+    found = {}
+    for comp in model.getComponentsList():
+        if comp.getConcreteClassName() == "SmoothSphereHalfSpaceForce":
+            found[comp.getName()] = osim.SmoothSphereHalfSpaceForce.safeDownCast(comp)
+    return [found[n] for n in names]
+
+
+def _set_state(model, state, coords, q, qd):
+    for c, value, speed in zip(coords, q, qd):
+        c.setValue(state, float(value), False)
+        c.setSpeedValue(state, float(speed))
+
+
+def run(settings, arrays):
+    osim.Logger.setLevelString("error")
+    model = osim.Model(settings["model"])
+    _apply_edits(model, settings.get("edits", {}))
+    state = model.initSystem()
+    cset = model.getCoordinateSet()
+    coords = [cset.get(name) for name in settings["coordinate_names"]]
+    by_name = _muscles(model)
+    muscles = [by_name[name] for name in settings["muscle_names"]]
+    contacts = _contacts(model, settings["contact_names"])
+    wanted = set(settings["quantities"])
+    q, qd, qdd = arrays["q"], arrays["qd"], arrays["qdd"]
+    n, nq, nm, nc = len(q), len(coords), len(muscles), len(contacts)
+    uidx = _u_index(model, state, coords)
+    out = {}
+
+    # Inverse dynamics with every force component off (gravity stays: it is not a Force).
+    if wanted & {"generalized_forces", "inverse_dynamics_seconds"}:
+        id_state = osim.State(state)
+        for comp in model.getComponentsList():
+            force = osim.Force.safeDownCast(comp)
+            if force is not None:
+                force.setAppliesForce(id_state, False)
+        solver = osim.InverseDynamicsSolver(model)
+        tau = np.zeros((n, nq))
+        for k in range(n):
+            _set_state(model, id_state, coords, q[k], qd[k])
+            udot = osim.Vector(state.getNU(), 0.0)
+            for i in range(nq):
+                udot.set(uidx[i], float(qdd[k, i]))
+            result = solver.solve(id_state, udot)
+            tau[k] = [result.get(uidx[i]) for i in range(nq)]
+        out["generalized_forces"] = tau
+        repeats = int(settings.get("timing_repeats", 0))
+        if repeats:
+            start = time.perf_counter()
+            for _ in range(repeats):
+                for k in range(n):
+                    _set_state(model, id_state, coords, q[k], qd[k])
+                    solver.solve(id_state, udot)
+            out["inverse_dynamics_seconds"] = np.array(
+                (time.perf_counter() - start) / (repeats * n))
+
+    names = ["muscle_tendon_length", "muscle_tendon_velocity", "moment_arm", "muscle_force",
+             "activation_rate", "contact_force", "contact_torque", "com_position", "com_velocity"]
+    if wanted & set(names):
+        res = {"muscle_tendon_length": np.zeros((n, nm)), "muscle_tendon_velocity": np.zeros((n, nm)),
+               "moment_arm": np.zeros((n, nm, nq)), "muscle_force": np.zeros((n, nm)),
+               "activation_rate": np.zeros((n, nm)), "contact_force": np.zeros((n, nc, 3)),
+               "contact_torque": np.zeros((n, nc, 3)), "com_position": np.zeros((n, 3)),
+               "com_velocity": np.zeros((n, 3))}
+        for k in range(n):
+            _set_state(model, state, coords, q[k], qd[k])
+            for j, m in enumerate(muscles):
+                m.setActivation(state, float(arrays["a"][k, j]))
+            model.realizeVelocity(state)
+            if "activation_rate" in wanted and nm:
+                controls = model.updControls(state)
+                for j, m in enumerate(muscles):
+                    m.setControls(osim.Vector(1, float(arrays["e"][k, j])), controls)
+                model.setControls(state, controls)
+            model.realizeDynamics(state)
+            for j, m in enumerate(muscles):
+                res["muscle_tendon_length"][k, j] = m.getLength(state)
+                res["muscle_tendon_velocity"][k, j] = m.getLengtheningSpeed(state)
+                res["muscle_force"][k, j] = m.getTendonForce(state)
+                if "moment_arm" in wanted:
+                    for i, c in enumerate(coords):
+                        res["moment_arm"][k, j, i] = m.computeMomentArm(state, c)
+            for j, c in enumerate(contacts):
+                values = c.getRecordValues(state)
+                res["contact_force"][k, j] = [values.get(i) for i in range(3)]
+                res["contact_torque"][k, j] = [values.get(i) for i in range(3, 6)]
+            com = model.calcMassCenterPosition(state)
+            vcom = model.calcMassCenterVelocity(state)
+            res["com_position"][k] = [com.get(i) for i in range(3)]
+            res["com_velocity"][k] = [vcom.get(i) for i in range(3)]
+            if "activation_rate" in wanted and nm:
+                model.realizeAcceleration(state)
+                for j, m in enumerate(muscles):
+                    res["activation_rate"][k, j] = m.getStateVariableDerivativeValue(
+                        state, "activation")
+        out.update({key: res[key] for key in names if key in wanted})
+        out["total_mass"] = np.array(model.getTotalMass(state))
+
+    if "contact_qd" in arrays and nc:
+        shifted = np.zeros((n, nc, 3))
+        for k in range(n):
+            _set_state(model, state, coords, q[k], arrays["contact_qd"][k])
+            model.realizeDynamics(state)
+            for j, c in enumerate(contacts):
+                values = c.getRecordValues(state)
+                shifted[k, j] = [values.get(i) for i in range(3)]
+        out["contact_force_shifted"] = shifted
+    return out
+
+
+def main(argv):
+    request, result = argv[1], argv[2]
+    data = np.load(request)
+    settings = json.loads(str(data["settings"]))
+    arrays = {k: data[k] for k in data.files if k != "settings"}
+    try:
+        out = run(settings, arrays)
+    except Exception:  # reported to the parent process, which raises it
+        np.savez(result, error=np.array(traceback.format_exc()))
+        return 1
+    np.savez(result, **out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
