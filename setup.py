@@ -13,7 +13,8 @@ setup(
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
-        ("share/" + PACKAGE + "/config", glob("config/*.yaml")),
+        ("share/" + PACKAGE + "/config", glob("config/*.yaml") + glob("config/*.xml")),
+        ("share/" + PACKAGE + "/config/schedules", glob("config/schedules/*.yaml")),
     ],
     install_requires=["setuptools"],
     zip_safe=False,
@@ -24,6 +25,8 @@ setup(
     entry_points={
         "console_scripts": [
             "treadgait = treadgait_ros.cli.main:main",
+            "protocol = treadgait_ros.nodes.protocol:main",
+            "recorder = treadgait_ros.nodes.recorder:main",
         ],
     },
 )

@@ -12,6 +12,9 @@ echo "[setup] main venv .venv"
 [ -x .venv/bin/python ] || "$PYTHON" -m venv .venv
 .venv/bin/pip install "${PIP_FLAGS[@]}" -r requirements.txt
 .venv/bin/pip install "${PIP_FLAGS[@]}" --no-deps --no-build-isolation -e .
+# setup.cfg puts executables where `ros2 run` looks (lib/treadgait_ros); link them onto the venv's PATH.
+for exe in .venv/lib/treadgait_ros/*; do ln -sf "../lib/treadgait_ros/$(basename "$exe")" .venv/bin/; done
+bash scripts/build_ros.sh  # colcon: treadgait_msgs interfaces and this package into build/, install/
 
 echo "[setup] OpenSim oracle venv .venv-opensim"
 [ -x .venv-opensim/bin/python ] || "$PYTHON" -m venv .venv-opensim

@@ -1,0 +1,120 @@
+"""Protocol node: publishes the belt-speed commands of a schedule and its status.
+
+Publishes std_msgs/Float64 on /treadmill/belt_speed_cmd [m/s, + = belt moving posteriorly] at
+`publish_rate` while running or paused, treadgait_msgs/ProtocolStatus always, and serves
+std_srvs/Trigger /treadmill/protocol/{start,pause,resume,stop}.
+"""
+from __future__ import annotations
+
+import sys
+import time
+
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from std_msgs.msg import Float64
+from std_srvs.srv import Trigger
+from treadgait_msgs.msg import ProtocolStatus
+
+from treadgait_ros.errors import InputError
+from treadgait_ros.nodes import (BELT_SPEED_TOPIC, PROTOCOL_SERVICE_PREFIX, PROTOCOL_STATUS_TOPIC, declare,
+                                 resolve_config_file, use_loopback_defaults)
+from treadgait_ros.protocols.clock import ProtocolClock, State
+from treadgait_ros.protocols.schedule import load_schedule
+
+
+class ProtocolNode(Node):
+    """Runs one schedule; raises InputError at construction for a bad schedule or parameter."""
+
+    def __init__(self):
+        super().__init__("protocol")
+        schedule_file = declare(self, "schedule_file", "speeds_0.7_1.2_1.8.yaml",
+                                        "schedule YAML: a path, or a file name under config/schedules")
+        rate = declare(self, "publish_rate", 20.0, "Hz, rate of belt-speed commands and status")
+        max_speed = declare(self, "max_speed", 3.0, "m/s, stages faster than this are rejected")
+        self.autostart = declare(self, "autostart", True, "start the schedule by itself, else wait for start")
+        self.start_delay = declare(self, "start_delay", 0.0, "s after launch before autostart (discovery)")
+        self.exit_on_finish = declare(self, "exit_on_finish", False, "exit once the schedule has finished")
+        if not rate > 0:
+            raise InputError(f"parameter 'publish_rate' must be > 0 Hz, got {rate}")
+        path = resolve_config_file(schedule_file, "schedules", "schedule_file")
+        self.schedule = load_schedule(path, max_speed=max_speed)
+        self.clock = ProtocolClock(self.schedule)
+        self.finished = False
+
+        self.speed_pub = self.create_publisher(Float64, BELT_SPEED_TOPIC, 10)
+        self.status_pub = self.create_publisher(ProtocolStatus, PROTOCOL_STATUS_TOPIC, 10)
+        for action in ("start", "pause", "resume", "stop"):
+            self.create_service(Trigger, PROTOCOL_SERVICE_PREFIX + action, self._handler(action))
+        self.launched = time.monotonic()
+        self.timer = self.create_timer(1.0 / rate, self._tick)
+        self.get_logger().info(
+            f"schedule '{self.schedule.name}' from {path}: {len(self.schedule.stages)} stages x "
+            f"{self.schedule.repeats}, {self.schedule.total_duration:.1f} s")
+
+    def _handler(self, action: str):
+        """The Trigger callback of one clock action."""
+        def handle(_request, response):
+            try:
+                response.message = getattr(self.clock, action)(time.monotonic())
+                response.success = True
+                self.get_logger().info(response.message)
+            except InputError as err:
+                response.success, response.message = False, str(err)
+            self._tick()
+            return response
+        return handle
+
+    def _tick(self) -> None:
+        """Autostart when due; publish the commanded speed (running or paused) and the status."""
+        now = time.monotonic()
+        if self.autostart and now - self.launched >= self.start_delay:
+            self.autostart = False
+            if self.clock.state is State.IDLE:
+                self.get_logger().info(self.clock.start(now))
+        t = self.clock.elapsed(now)
+        speed = self.schedule.belt_speed(t)
+        if self.clock.state in (State.RUNNING, State.PAUSED):
+            self.speed_pub.publish(Float64(data=speed))
+        self.status_pub.publish(self._status(t, speed))
+        if self.clock.state is State.FINISHED and not self.finished:
+            self.finished = True
+            self.get_logger().info(f"schedule '{self.schedule.name}' finished at t = {t:.3f} s")
+
+    def _status(self, t: float, speed: float) -> ProtocolStatus:
+        """The ProtocolStatus message at protocol time t [s]."""
+        where = self.schedule.position(t)
+        status = ProtocolStatus(state=int(self.clock.state), schedule_name=self.schedule.name)
+        status.header.stamp = self.get_clock().now().to_msg()
+        status.stage_index, status.stage_count = where.stage_index, len(self.schedule.stages)
+        status.repeat_index, status.repeat_count = where.repeat_index, self.schedule.repeats
+        status.belt_speed = speed
+        status.target_speed = self.schedule.stages[where.stage_index].speed
+        status.elapsed, status.stage_elapsed = t, where.stage_elapsed
+        status.total_duration = self.schedule.total_duration
+        return status
+
+
+def main(args=None) -> int:
+    """Console script `protocol`: exit 0 when done or interrupted, 2 for a bad schedule."""
+    use_loopback_defaults()
+    rclpy.init(args=args)
+    try:
+        node = ProtocolNode()
+    except InputError as err:
+        print(f"protocol: error: {err}", file=sys.stderr)
+        rclpy.try_shutdown()
+        return 2
+    try:
+        while rclpy.ok() and not (node.exit_on_finish and node.finished):
+            rclpy.spin_once(node, timeout_sec=0.1)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

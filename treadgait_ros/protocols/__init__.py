@@ -1,0 +1,1 @@
+"""Belt-speed protocols: a schedule of stages (schedule) and its clock (clock). No ROS here."""

@@ -1,0 +1,1 @@
+"""rosbag2 MCAP bags: message definitions (typedefs), a crash-tolerant writer and reader. No ROS here."""
