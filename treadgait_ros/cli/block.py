@@ -2,9 +2,9 @@
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 
+from treadgait_ros.cli.outputs import output_dir
 from treadgait_ros.cli.progress import print_progress
 from treadgait_ros.errors import InputError
 from treadgait_ros.io.block_files import write_block_motion
@@ -28,18 +28,6 @@ def add_parser(subparsers) -> None:
     p.set_defaults(func=run)
 
 
-def _output_dir(out: Path) -> Path:
-    if out.exists() and not out.is_dir():
-        raise InputError(f"--out {out} exists and is not a folder")
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as err:
-        raise InputError(f"--out {out} cannot be created: {err.strerror}") from None
-    if not os.access(out, os.W_OK):
-        raise InputError(f"--out {out} is not writable")
-    return out
-
-
 def run(args) -> int:
     """Solve the requested motions, write their files and print the summary."""
     motions = MOTIONS if args.motion == "all" else (args.motion,)
@@ -47,7 +35,7 @@ def run(args) -> int:
         raise InputError(f"unknown motion {args.motion!r}: use fall, rotate, translate or all")
     params = load_parameters(args.config, "treadgait_block") if args.config else None
     study = load_block_study(params, intervals=args.mesh)
-    out = _output_dir(args.out)
+    out = output_dir(args.out)
     model = load_model(study.model_file)
     summary = {}
     for name in motions:

@@ -15,6 +15,11 @@ from treadgait_ros.errors import TreadgaitError
 # Module names under treadgait_ros.cli, in the order `treadgait --help` lists them.
 SUBCOMMANDS = [
     "block",
+    "predict",
+    "study",
+    "replay",
+    "bag_validate",
+    "model_check",
 ]
 
 

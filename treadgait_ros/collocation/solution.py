@@ -25,7 +25,9 @@ class Solution:
 
     objective: the NLP objective; costs: value of each named cost term; iterations, status
     (IPOPT's return status), success, solve_time_s (wall time of the NLP solve, s);
-    meta: free-form facts (problem name, scheme, intervals, ...).
+    meta: free-form facts (problem name, scheme, intervals, ...); multipliers: the NLP's
+    bound and constraint multipliers ("lam_x", "lam_g" arrays) with the "layout" signature
+    of the transcription they belong to, for warm starts of the same NLP layout.
     """
 
     time: np.ndarray
@@ -40,6 +42,7 @@ class Solution:
     success: bool = False
     solve_time_s: float = 0.0
     meta: dict = field(default_factory=dict)
+    multipliers: dict = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         self.time = np.asarray(self.time, dtype=float)
@@ -91,6 +94,7 @@ class Solution:
             success=self.success,
             solve_time_s=self.solve_time_s,
             meta=dict(self.meta),
+            multipliers=dict(self.multipliers) if np.array_equal(time, self.time) else {},
         )
 
     def at_normalized_time(self, tau) -> dict[str, np.ndarray]:

@@ -5,6 +5,7 @@ IPOPT's status; callers decide whether that is an error (see `require_success`).
 """
 from __future__ import annotations
 
+import re
 import time
 from dataclasses import dataclass, field
 from typing import Callable
@@ -32,12 +33,16 @@ class IterationInfo:
 @dataclass(frozen=True)
 class SolverOptions:
     """IPOPT settings: tolerance, iteration limit, linear solver, IPOPT's own print level
-    (0 = silent) and any further IPOPT options by name."""
+    (0 = silent), expand (evaluate the NLP as one SX graph: faster derivatives), warm_start
+    (reuse a guess's multipliers when it comes from the same NLP layout) and any further
+    IPOPT options by name."""
 
     tol: float = 1e-8
     max_iter: int = 3000
     linear_solver: str = "mumps"
     print_level: int = 0
+    expand: bool = True
+    warm_start: bool = True
     extra: dict = field(default_factory=dict)
 
     def ipopt(self) -> dict:
@@ -53,6 +58,12 @@ class SolverOptions:
         return opts
 
 
+# IPOPT settings for a start from a converged neighbour: keep its primal-dual point.
+WARM_START = {"warm_start_init_point": "yes", "mu_init": 1e-6, "warm_start_bound_push": 1e-9,
+              "warm_start_bound_frac": 1e-9, "warm_start_slack_bound_push": 1e-9,
+              "warm_start_slack_bound_frac": 1e-9, "warm_start_mult_bound_push": 1e-9}
+
+
 class ConvergenceError(TreadgaitError):
     """The solver stopped without success; `solution` holds its last iterate."""
 
@@ -62,17 +73,21 @@ class ConvergenceError(TreadgaitError):
 
 
 class _IterationCallback(ca.Callback):
-    """CasADi iteration callback: computes the constraint violation and calls `report`.
-    A report that returns True asks IPOPT to stop."""
+    """CasADi iteration callback: computes the constraint violation and calls `report`
+    (set before each solve). A report that returns True asks IPOPT to stop."""
 
-    def __init__(self, nx: int, ng: int, lbg, ubg, report: Callable[[IterationInfo], bool | None]):
+    def __init__(self, nx: int, ng: int, lbg, ubg):
         ca.Callback.__init__(self)
         self.nx, self.ng = nx, ng
         self.lbg, self.ubg = np.asarray(lbg), np.asarray(ubg)
+        self.reset(None)
+        self.construct("iteration_callback", {})
+
+    def reset(self, report: Callable[[IterationInfo], bool | None] | None) -> None:
+        """Start counting again, reporting to `report` (None: nobody)."""
         self.report = report
         self.iteration = 0
         self.start = time.perf_counter()
-        self.construct("iteration_callback", {})
 
     def get_n_in(self):
         return ca.nlpsol_n_out()
@@ -97,6 +112,8 @@ class _IterationCallback(ca.Callback):
         return ca.Sparsity(0, 0)
 
     def eval(self, arg):
+        if self.report is None:
+            return [0]
         g = np.asarray(arg[ca.nlpsol_out().index("g")]).ravel()
         viol = np.maximum(np.maximum(self.lbg - g, g - self.ubg), 0.0)
         info = IterationInfo(
@@ -106,8 +123,24 @@ class _IterationCallback(ca.Callback):
             elapsed_s=time.perf_counter() - self.start,
         )
         self.iteration += 1
-        stop = bool(self.report(info))
-        return [1 if stop else 0]
+        return [1 if self.report(info) else 0]
+
+
+def _solver(tr: Transcription, options: SolverOptions, warm: bool):
+    """The IPOPT solver of a transcription for these options, built once and kept with it
+    (building expands the NLP to SX and is the slow part of a first solve)."""
+    key = (repr(options), warm)
+    if key not in tr.solvers:
+        callback = _IterationCallback(tr.w.numel(), tr.g.numel(), tr.lbg, tr.ubg)
+        ipopt = options.ipopt()
+        if warm:
+            ipopt.update(WARM_START)
+        opts = {"ipopt": ipopt, "print_time": False, "error_on_fail": False,
+                "expand": options.expand, "iteration_callback": callback}
+        nlp = {"x": tr.w, "f": tr.objective, "g": tr.g}
+        name = "solver_" + "_".join(re.findall(r"[A-Za-z0-9]+", tr.ocp.name))
+        tr.solvers[key] = (ca.nlpsol(name, "ipopt", nlp, opts), callback)
+    return tr.solvers[key]
 
 
 def solve_transcription(tr: Transcription, guess: Solution | None = None,
@@ -115,16 +148,14 @@ def solve_transcription(tr: Transcription, guess: Solution | None = None,
                         progress: Callable[[IterationInfo], bool | None] | None = None) -> Solution:
     """Solve one Transcription from a guess; returns the solution (last iterate on failure)."""
     options = options or SolverOptions()
-    opts = {"ipopt": options.ipopt(), "print_time": False, "error_on_fail": False}
-    callback = None
-    if progress is not None:
-        callback = _IterationCallback(tr.w.numel(), tr.g.numel(), tr.lbg, tr.ubg, progress)
-        opts["iteration_callback"] = callback
-    nlp = {"x": tr.w, "f": tr.objective, "g": tr.g}
-    solver = ca.nlpsol(f"solver_{tr.ocp.name}".replace(" ", "_"), "ipopt", nlp, opts)
     w0 = tr.initial_guess(guess)
+    warm = tr.warm_multipliers(guess) if options.warm_start else None
+    built = time.perf_counter()
+    solver, callback = _solver(tr, options, warm is not None)
+    build_time = time.perf_counter() - built
+    callback.reset(progress)
     start = time.perf_counter()
-    result = solver(x0=w0, lbx=tr.lbw, ubx=tr.ubw, lbg=tr.lbg, ubg=tr.ubg)
+    result = solver(x0=w0, lbx=tr.lbw, ubx=tr.ubw, lbg=tr.lbg, ubg=tr.ubg, **(warm or {}))
     elapsed = time.perf_counter() - start
     stats = solver.stats()
     w = np.asarray(result["x"]).ravel()
@@ -135,6 +166,10 @@ def solve_transcription(tr: Transcription, guess: Solution | None = None,
     sol.success = bool(stats.get("success", False))
     sol.solve_time_s = elapsed
     sol.meta["ipopt_tol"] = options.tol
+    sol.meta["warm_start"] = warm is not None
+    sol.meta["build_time_s"] = build_time  # 0 when the solver was already built
+    sol.multipliers = {"layout": tr.layout, "lam_x": np.asarray(result["lam_x"]).ravel(),
+                       "lam_g": np.asarray(result["lam_g"]).ravel()}
     return sol
 
 

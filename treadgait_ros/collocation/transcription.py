@@ -8,6 +8,7 @@ NLP unknowns are scaled: w = value / scale.
 """
 from __future__ import annotations
 
+import hashlib
 from dataclasses import dataclass
 
 import casadi as ca
@@ -72,6 +73,7 @@ class Transcription:
         self.controls = ocp.of_kind("control")
         self.params = ocp.of_kind("parameter")
         self.implicit = ocp.implicit_state_names()
+        self.solvers: dict = {}  # built IPOPT solvers by options (see solver._solver)
         self._build()
 
     # ---- layout of the unknowns --------------------------------------------------------------
@@ -208,6 +210,9 @@ class Transcription:
         self.ubg = np.concatenate(ubg) if ubg else np.zeros(0)
         self.scales = sc
         self._bounds()
+        names = ",".join(v.name for v in ocp.variables) + "|" + ",".join(self.implicit)
+        self.layout = (f"{self.scheme.name}:{len(self.h)}:{nw}:{self.g.numel()}:"
+                       f"{hashlib.sha1((names + repr(self.g_names)).encode()).hexdigest()[:16]}")
 
     def _bounds(self) -> None:
         nw = self.w.numel()
@@ -232,6 +237,16 @@ class Transcription:
             start = self.offsets["TF"][0]
             lbw[start], ubw[start] = np.array(self.ocp.tf_bounds) / self.ocp.tf_scale
         self.lbw, self.ubw = lbw, ubw
+
+    def fix_parameter(self, name: str, value: float) -> None:
+        """Hold a parameter at value for the next solves (its bounds become [value, value])."""
+        var = self.ocp.variable(name)
+        if var.kind != "parameter":
+            raise InputError(f"{name!r} is a {var.kind}, not a parameter")
+        if not var.lower <= value <= var.upper:
+            raise InputError(f"parameter {name} = {value!r} lies outside [{var.lower}, {var.upper}]")
+        i = self.offsets["P"][0] + self.params.index(var)
+        self.lbw[i] = self.ubw[i] = value / var.scale
 
     # ---- guesses and solutions ---------------------------------------------------------------
     def initial_guess(self, guess: Solution | None) -> np.ndarray:
@@ -275,6 +290,13 @@ class Transcription:
             w[self.offsets["TF"][0]] = tf / ocp.tf_scale
         lo, hi = self.lbw, self.ubw
         return np.clip(w, lo, hi)
+
+    def warm_multipliers(self, guess: Solution | None) -> dict | None:
+        """The guess's multipliers when they belong to this NLP layout, else None."""
+        if guess is None or guess.multipliers.get("layout") != self.layout:
+            return None
+        return {"lam_x0": np.asarray(guess.multipliers["lam_x"], dtype=float),
+                "lam_g0": np.asarray(guess.multipliers["lam_g"], dtype=float)}
 
     def to_solution(self, w: np.ndarray) -> Solution:
         """Physical time series of an NLP vector (values only; solver facts are added later)."""

@@ -1,12 +1,11 @@
 """Files of one block motion: solutions (.sto, .csv), GRFs (.sto, .csv), measures (.json)."""
 from __future__ import annotations
 
-import csv
 import json
 from pathlib import Path
 
 from treadgait_ros.io.solution_files import write_solution
-from treadgait_ros.io.sto import write_sto
+from treadgait_ros.io.tables import write_columns
 
 GRF_COLUMNS = ("force_vx", "force_vy", "force_vz", "force_px", "force_py", "force_pz")
 
@@ -14,18 +13,6 @@ GRF_COLUMNS = ("force_vx", "force_vy", "force_vz", "force_px", "force_py", "forc
 def grf_columns(contact: str, grf) -> dict:
     """ExternalLoads-style columns (<contact>_force_vx ... _pz) of an (n, 6) GRF array."""
     return {f"{contact}_{c}": grf[:, i] for i, c in enumerate(GRF_COLUMNS)}
-
-
-def write_grf(path_stem: Path, time, columns: dict) -> list[Path]:
-    """GRF columns against time to <stem>.sto and <stem>.csv."""
-    sto = write_sto(path_stem.with_suffix(".sto"), time, columns, name=path_stem.name)
-    csv_path = path_stem.with_suffix(".csv")
-    with csv_path.open("w", newline="") as fh:
-        writer = csv.writer(fh)
-        writer.writerow(["time"] + list(columns))
-        for i, t in enumerate(time):
-            writer.writerow([repr(float(t))] + [repr(float(columns[k][i])) for k in columns])
-    return [sto, csv_path]
 
 
 def write_block_motion(model, result, directory) -> list[Path]:
@@ -38,7 +25,7 @@ def write_block_motion(model, result, directory) -> list[Path]:
                             ("predicted", result.predicted, result.predicted_grf)):
         for suffix in (".sto", ".csv", ".json"):
             written.append(write_solution(sol, directory / f"{stage}_solution{suffix}"))
-        written += write_grf(directory / f"{stage}_grf", sol.time, grf_columns(contact, grf))
+        written += write_columns(directory / f"{stage}_grf", sol.time, grf_columns(contact, grf))
     measures = directory / "measures.json"
     measures.write_text(json.dumps(result.measures, indent=1))
     written.append(measures)

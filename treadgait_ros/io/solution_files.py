@@ -16,6 +16,7 @@ import numpy as np
 from treadgait_ros.collocation.solution import Solution
 from treadgait_ros.errors import InputError
 from treadgait_ros.io.sto import read_sto, write_sto
+from treadgait_ros.io.tables import write_csv
 
 _GROUPS = ("states", "controls", "derivatives")
 _FACTS = ("objective", "iterations", "status", "success", "solve_time_s")
@@ -35,6 +36,8 @@ def solution_to_dict(sol: Solution) -> dict:
     for group in _GROUPS:
         out[group] = {k: v.tolist() for k, v in getattr(sol, group).items()}
     out.update(_facts(sol))
+    out["multipliers"] = {k: (v.tolist() if isinstance(v, np.ndarray) else v)
+                          for k, v in sol.multipliers.items()}
     return out
 
 
@@ -52,6 +55,8 @@ def solution_from_dict(data: dict) -> Solution:
             success=bool(data.get("success", False)),
             solve_time_s=float(data.get("solve_time_s", 0.0)),
             meta=dict(data.get("meta", {})),
+            multipliers={k: (np.asarray(v, dtype=float) if isinstance(v, list) else v)
+                         for k, v in data.get("multipliers", {}).items()},
         )
     except (KeyError, TypeError, ValueError) as err:
         raise InputError(f"malformed solution data: {err}") from None
@@ -70,12 +75,7 @@ def write_solution(sol: Solution, path) -> Path:
         write_sto(path, sol.time, sol.series, name=str(sol.meta.get("problem", "solution")),
                   metadata=header)
     elif suffix == ".csv":
-        with path.open("w", newline="") as fh:
-            writer = csv.writer(fh)
-            names = list(sol.series)
-            writer.writerow(["time"] + names)
-            for i, t in enumerate(sol.time):
-                writer.writerow([repr(float(t))] + [repr(float(sol.series[n][i])) for n in names])
+        write_csv(path, sol.time, sol.series)
     else:
         raise InputError(f"unknown solution file type {path.suffix!r} for {path}: use .sto, .csv or .json")
     return path

@@ -3,15 +3,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from treadgait_ros.metrics.comparison import rmse
 from treadgait_ros.problems.naming import value_path
 
 ROTATIONAL = {"block_rz"}
-
-
-def rmse(a, b) -> float:
-    """Root-mean-square difference of two equally sampled series."""
-    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-    return float(np.sqrt(np.mean((a - b) ** 2)))
 
 
 def block_measures(model, motion, tracked, predicted, grf, body_weight) -> dict:

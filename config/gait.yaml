@@ -1,0 +1,34 @@
+# Predictive gait on a treadmill and overground (paper, Fig. 2b; ../shared notes on the formulation).
+# ROS parameter format. Angles deg, lengths m, times s, speeds m/s.
+treadgait_gait:
+  ros__parameters:
+    model_file: moco2d/2D_gait.osim                    # in treadgait_ros/data unless a path is given
+    reference_file: moco2d/referenceCoordinates.sto    # half a gait cycle, from Falisse et al. 2019
+    scheme: radau                                      # Radau IIA, 3 points an interval: damps contact chatter
+    intervals: 25
+    tolerance: 1.0e-4
+    constraint_tolerance: 1.0e-4
+    max_iterations: 1500
+    speed_limits: [0.5, 2.0]                           # admissible walking / belt speeds
+    step_time_bounds: [0.25, 0.8]                      # half-cycle duration of the prediction (s)
+    effort_exponent: 3
+    tracking:
+      coordinate_weight: 10.0                          # per rad^2 (m^2) s
+      activation_weight: 1.0                           # per activation^2 s
+      lumbar_weight: 1.0e-4                            # per (N m)^2 s
+    residual_scale:                                    # divides the dynamics residual rows
+      rotational: 100.0                                # N m
+      translational: 600.0                             # N
+    bounds:                                            # coordinate value bounds (Moco's example)
+      pelvis_tilt: [-20.0, -10.0]
+      pelvis_tx: [-5.0, 5.0]
+      pelvis_ty: [0.75, 1.25]
+      hip_flexion_l: [-10.0, 60.0]
+      hip_flexion_r: [-10.0, 60.0]
+      knee_angle_l: [-50.0, 0.0]
+      knee_angle_r: [-50.0, 0.0]
+      ankle_angle_l: [-15.0, 25.0]
+      ankle_angle_r: [-15.0, 25.0]
+      lumbar: [0.0, 20.0]
+    speed_bound: 20.0                                  # |coordinate speed| in rad/s or m/s
+    grf_threshold: 20.0                                # N, vertical GRF above which a foot is on the ground

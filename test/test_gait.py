@@ -1,0 +1,157 @@
+"""Predictive gait on a treadmill and overground, on a coarse mesh so the suite stays quick.
+
+The full-resolution study (config/gait.yaml's mesh) is the benchmark `treadgait study`.
+"""
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from treadgait_ros.io.solution_files import write_solution
+from treadgait_ros.io.sto import read_sto
+from treadgait_ros.metrics.comparison import rmse
+from treadgait_ros.models import load_model
+from treadgait_ros.problems.gait_prediction import GaitPredictor
+from treadgait_ros.problems.gait_problem import Surface
+from treadgait_ros.problems.gait_settings import load_gait_settings
+from treadgait_ros.problems.gait_structure import gait_structure
+from treadgait_ros.problems.naming import activation_path, speed_path, value_path
+
+MESH = 12
+SETTINGS = load_gait_settings().with_overrides(intervals=MESH)
+
+
+@pytest.fixture(scope="module")
+def model():
+    return load_model(SETTINGS.model_file)
+
+
+@pytest.fixture(scope="module")
+def runs(model):
+    """Treadmill 1.2 m/s from tracking; 0.7 and 1.8 m/s and overground 1.2 m/s from it."""
+    predictor = GaitPredictor(model, SETTINGS)
+    out = {"treadmill 1.2": predictor.predict(Surface("treadmill", 1.2))}
+    base = out["treadmill 1.2"].half
+    out["treadmill 0.7"] = predictor.predict(Surface("treadmill", 0.7), guess=base)
+    out["treadmill 1.8"] = predictor.predict(Surface("treadmill", 1.8), guess=base)
+    out["overground 1.2"] = predictor.predict(Surface("overground", 1.2), guess=base)
+    return out
+
+
+def test_every_prediction_converges(runs):
+    for label, r in runs.items():
+        assert r.measures["converged"], (label, r.measures["status"])
+    assert runs["treadmill 1.2"].measures["tracking_converged"]
+
+
+def test_average_com_speed_relative_to_ground(runs):
+    for label, r in runs.items():
+        expected = r.surface.ground_speed
+        assert abs(r.measures["mean_com_speed_ground_mps"] - expected) < 0.01, label
+
+
+def test_step_length_is_speed_times_step_time(runs):
+    for label, r in runs.items():
+        m = r.measures
+        assert m["step_length_m"] == pytest.approx(r.surface.speed * m["step_time_s"], rel=0.01), label
+
+
+def test_stride_average_vertical_grf_is_body_weight(runs):
+    for label, r in runs.items():
+        assert r.measures["mean_vgrf_bw"] == pytest.approx(1.0, abs=0.01), label
+
+
+def test_states_continuous_across_the_mirrored_boundary(model, runs):
+    """The second half starts where the first ended: x_right(T) = x_left(0) and so on, and
+    the stride closes on itself (but for the forward translation)."""
+    s = gait_structure(model)
+    half = runs["treadmill 1.2"].half
+    pairs = [(path(model, c), path(model, s.mirror(c))) for c in model.coordinate_names
+             if c != s.forward_coordinate for path in (value_path, speed_path)]
+    pairs += [(activation_path(m), activation_path(s.mirror(m))) for m in model.muscle_names]
+    for name, mirror in pairs:
+        assert half[name][-1] == pytest.approx(half[mirror][0], abs=2e-3), name
+    stride = runs["treadmill 1.2"].stride
+    for name, _ in pairs:
+        assert stride[name][-1] == pytest.approx(stride[name][0], abs=2e-3), name
+
+
+def test_treadmill_is_overground_seen_from_the_belt(model, runs):
+    """Same cost and constraints, contact on a moving belt vs fixed ground: the same motion.
+    The overground solve starts from the treadmill optimum moved into the ground frame; it is
+    already optimal there (Galilean invariance of contact and dynamics)."""
+    tm, og = runs["treadmill 1.2"], runs["overground 1.2"]
+    for joint in ("hip_flexion_r", "knee_angle_r", "ankle_angle_r"):
+        name = value_path(model, joint)
+        assert rmse(np.rad2deg(tm.stride[name]), np.rad2deg(og.stride[name])) < 1.0, joint
+    bw = model.total_mass * 9.80665
+    for axis in (0, 1):
+        assert rmse(tm.outputs["grf_r"][:, axis], og.outputs["grf_r"][:, axis]) / bw < 0.02
+    assert og.measures["objective"] == pytest.approx(tm.measures["objective"], rel=1e-6)
+    assert og.measures["iterations"] <= 5
+
+
+def test_speed_trends_of_the_paper(runs):
+    """From 0.7 to 1.8 m/s: shorter steps in time, longer in space, larger peak vertical and
+    anterior forces, more ankle plantarflexion. Peak hip extension is measured but does not
+    follow the paper here (the README and the study report say why), so it is not asserted."""
+    slow, fast = runs["treadmill 0.7"].measures, runs["treadmill 1.8"].measures
+    assert fast["step_time_s"] < slow["step_time_s"]
+    for key in ("step_length_m", "peak_vgrf_bw", "peak_anterior_grf_bw", "peak_ankle_plantarflexion_deg"):
+        assert fast[key] > slow[key], key
+    assert all(math.isfinite(r.measures["peak_hip_extension_deg"]) for r in runs.values())
+
+
+def _cli(*args, timeout=600):
+    return subprocess.run([sys.executable, "-m", "treadgait_ros.cli.main", "predict", *args],
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def test_cli_predict_from_a_guess(tmp_path, runs):
+    guess = write_solution(runs["treadmill 1.2"].half, tmp_path / "guess.json")
+    out = tmp_path / "p13"
+    proc = _cli("--belt-speed", "1.3", "--mesh", str(MESH), "--guess", str(guess), "--out", str(out), "--json")
+    assert proc.returncode == 0, proc.stderr
+    m = json.loads(proc.stdout)
+    for key in ("converged", "iterations", "solve_time_s", "objective", "step_time_s", "step_length_m",
+                "heel_to_heel_m", "peak_vgrf_bw", "peak_anterior_grf_bw", "peak_hip_extension_deg",
+                "peak_ankle_plantarflexion_deg", "mean_com_speed_ground_mps", "mean_vgrf_bw",
+                "belt_speed_mps"):
+        assert key in m, key
+    assert m["converged"] and m["belt_speed_mps"] == 1.3
+    assert "[treadmill 1.3 m/s predictive] iteration" in proc.stderr
+    stride = read_sto(out / "stride.sto")
+    assert "/jointset/hip_r/hip_flexion_r/value" in stride.columns
+    assert stride.time[-1] == pytest.approx(2 * m["step_time_s"], rel=0.02)
+    grf = read_sto(out / "grf.sto")
+    assert {"ground_force_r_vy", "ground_force_l_px", "ground_torque_r_z"} <= set(grf.columns)
+    assert (out / "gait.png").read_bytes()[:4] == b"\x89PNG"
+
+
+@pytest.mark.parametrize("speed, shown", [("-1", "-1"), ("nan", "nan"), ("100", "100")])
+def test_cli_rejects_bad_belt_speeds(tmp_path, speed, shown):
+    proc = _cli("--belt-speed", speed, "--out", str(tmp_path / "o"), timeout=120)
+    assert proc.returncode == 2
+    assert f"belt speed {shown}" in proc.stderr.replace(".0 ", " ") and "Traceback" not in proc.stderr
+
+
+def test_cli_reports_a_solve_that_does_not_converge(tmp_path, repo, runs):
+    config = tmp_path / "gait.yaml"
+    config.write_text((repo / "config" / "gait.yaml").read_text().replace(
+        "max_iterations: 1500", "max_iterations: 2").replace(
+        "model_file: moco2d/2D_gait.osim", f"model_file: {SETTINGS.model_file}").replace(
+        "reference_file: moco2d/referenceCoordinates.sto", f"reference_file: {SETTINGS.reference_file}"))
+    guess = write_solution(runs["treadmill 0.7"].half, tmp_path / "guess.json")
+    out = tmp_path / "fail"
+    proc = _cli("--belt-speed", "1.6", "--mesh", str(MESH), "--guess", str(guess), "--config", str(config),
+                "--out", str(out), "--json")
+    assert proc.returncode == 1
+    m = json.loads(proc.stdout)
+    assert m["converged"] is False and m["status"] == "Maximum_Iterations_Exceeded"
+    assert "did not converge" in proc.stderr
+    last = json.loads((out / "half_cycle.json").read_text())
+    assert last["status"] == "Maximum_Iterations_Exceeded" and all(
+        math.isfinite(v) for v in last["states"]["/jointset/hip_r/hip_flexion_r/value"])

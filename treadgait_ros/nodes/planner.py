@@ -1,0 +1,326 @@
+"""Planner node: predicted gait for the commanded belt speed, published and played back in real time.
+
+Subscribes to std_msgs/Float64 /treadmill/belt_speed_cmd [m/s, + = belt moving posteriorly];
+a NaN, negative or out-of-limit command is logged as an error and ignored. A new speed is served
+from the disk cache at once, else solved in the worker thread (planning.worker: the latest command
+only, once it has held `settle_time` s, warm-started from the nearest cached gait). Serves
+treadgait_msgs/SolveGait /gait/solve. Publishes, for the commanded speed's gait:
+  /gait/solution      treadgait_msgs/GaitSolution (transient local)
+  /gait/trajectory    trajectory_msgs/JointTrajectory, the stride (transient local)
+and at `playback_rate` the gait playing (the last good one while a solve runs; planning.playback):
+  /joint_states       sensor_msgs/JointState (coordinates, then the belt joint)
+  /tf                 tf2_msgs/TFMessage, frames of the URDF (REP 103, root "treadmill")
+  /grf/left, /grf/right  geometry_msgs/WrenchStamped on each foot, frame "treadmill" (ROS axes),
+                      torque about the treadmill origin
+once: /tf_static (fixed joints) and /robot_description (URDF of the model), both transient local;
+at `status_rate`: /diagnostics diagnostic_msgs/DiagnosticArray with the solver's progress.
+"""
+from __future__ import annotations
+
+import math
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import rclpy
+from builtin_interfaces.msg import Duration
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import TransformStamped, Vector3, WrenchStamped
+from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64, String
+from tf2_msgs.msg import TFMessage
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+from treadgait_msgs.msg import GaitSolution
+from treadgait_msgs.srv import SolveGait
+
+from treadgait_ros.errors import InputError, TreadgaitError
+from treadgait_ros.models import ModelEdits, load_model
+from treadgait_ros.nodes import BELT_SPEED_TOPIC, declare, use_loopback_defaults
+from treadgait_ros.planning import (GaitPlayback, SolutionCache, SolveWorker, model_id, plan_from_entry,
+                                    solution_fields, speed_key)
+from treadgait_ros.problems.gait_prediction import GaitPredictor
+from treadgait_ros.problems.gait_settings import load_gait_settings
+from treadgait_ros.problems.naming import speed_path, value_path
+from treadgait_ros.settings import DATA_DIR, load_parameters
+from treadgait_ros.visualization import belt_transform, body_transforms, model_to_urdf, tree_transforms
+from treadgait_ros.visualization.urdf import BELT_JOINT, ROOT
+
+SOLUTION_TOPIC = "/gait/solution"
+TRAJECTORY_TOPIC = "/gait/trajectory"
+SOLVE_SERVICE = "/gait/solve"
+JOINT_STATES_TOPIC = "/joint_states"
+TF_TOPIC, TF_STATIC_TOPIC = "/tf", "/tf_static"
+GRF_TOPICS = {"left": "/grf/left", "right": "/grf/right"}
+DESCRIPTION_TOPIC = "/robot_description"
+DIAGNOSTICS_TOPIC = "/diagnostics"
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+LOG_EVERY = 25   # solver iterations between progress log lines
+
+
+def _seconds(value: float) -> Duration:
+    """builtin_interfaces/Duration of value [s] >= 0."""
+    sec = int(math.floor(value))
+    return Duration(sec=sec, nanosec=min(int(round((value - sec) * 1e9)), 999_999_999))
+
+
+def _model_file(value: str) -> Path:
+    """A model path parameter: as given, else under treadgait_ros/data."""
+    path = Path(value).expanduser()
+    return path if path.is_file() else DATA_DIR / value
+
+
+class PlannerNode(Node):
+    """Raises TreadgaitError at construction for a bad parameter, settings file or model."""
+
+    def __init__(self):
+        super().__init__("planner")
+        gait_config = declare(self, "gait_config", "", "gait settings YAML (treadgait_gait); empty: config/gait.yaml")
+        model_file = declare(self, "model_file", "", ".osim model (path or under treadgait_ros/data); empty: gait.yaml's")
+        edits_file = declare(self, "model_edits", "", "model edits YAML (models.ModelEdits); empty: none")
+        intervals = declare(self, "intervals", 0, "mesh intervals of a half cycle; 0: gait.yaml's")
+        tolerance = declare(self, "tolerance", 0.0, "IPOPT tolerance; 0: gait.yaml's")
+        min_speed = declare(self, "min_speed", 0.5, "m/s, slower commands are rejected")
+        max_speed = declare(self, "max_speed", 2.0, "m/s, faster commands are rejected")
+        cache_folder = declare(self, "cache_folder", "~/.cache/treadgait_ros/planner", "folder of cached solutions")
+        self.settle = declare(self, "settle_time", 0.5, "s a new uncached command must hold before its solve starts")
+        playback_rate = declare(self, "playback_rate", 50.0, "Hz of /joint_states, /tf and /grf/* playback")
+        status_rate = declare(self, "status_rate", 2.0, "Hz of /diagnostics")
+        self.service_timeout = declare(self, "service_timeout", 600.0, "s a /gait/solve call waits for its solve")
+        for name, value in (("playback_rate", playback_rate), ("status_rate", status_rate)):
+            if not value > 0:
+                raise InputError(f"parameter '{name}' must be > 0 Hz, got {value}")
+        if not min_speed >= 0:
+            raise InputError(f"parameter 'min_speed' must be >= 0 m/s (belt moving posteriorly), got {min_speed}")
+        params = load_parameters(gait_config, "treadgait_gait") if gait_config else None
+        self.settings = load_gait_settings(params).with_overrides(
+            intervals=intervals or None, tolerance=tolerance or None,
+            model_file=_model_file(model_file) if model_file else None, speed_limits=(min_speed, max_speed))
+        edits = ModelEdits.from_yaml(edits_file) if edits_file else None
+        self.model = load_model(self.settings.model_file, edits)
+        self.model_id = model_id(self.settings.model_file) + ("+edits" if edits else "")
+        self.cache = SolutionCache(cache_folder, self.settings, edits)
+
+        self.playback = GaitPlayback(self.model)
+        self.target: float | None = None         # commanded speed [m/s] of the last valid command
+        self.rejected: str | None = None         # the last rejected command, logged once
+        self.last_error = ""
+        self.solved = 0
+        self._waiters: dict[int, list] = {}      # speed key -> [[threading.Event, plan or message]]
+        self._lock = threading.Lock()
+        self.worker = SolveWorker(GaitPredictor(self.model, self.settings), self.cache,
+                                  self._on_plan, self._on_failure, self._on_progress)
+
+        self.solution_pub = self.create_publisher(GaitSolution, SOLUTION_TOPIC, LATCHED)
+        self.trajectory_pub = self.create_publisher(JointTrajectory, TRAJECTORY_TOPIC, LATCHED)
+        self.joint_pub = self.create_publisher(JointState, JOINT_STATES_TOPIC, 10)
+        self.tf_pub = self.create_publisher(TFMessage, TF_TOPIC, 10)
+        self.grf_pubs = {foot: self.create_publisher(WrenchStamped, topic, 10) for foot, topic in GRF_TOPICS.items()}
+        self.diagnostics_pub = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, 10)
+        self.create_publisher(String, DESCRIPTION_TOPIC, LATCHED).publish(String(data=model_to_urdf(self.model)))
+        self._publish_static(self.create_publisher(TFMessage, TF_STATIC_TOPIC, LATCHED))
+        self.create_subscription(Float64, BELT_SPEED_TOPIC, self._command, 10)
+        self.create_service(SolveGait, SOLVE_SERVICE, self._solve, callback_group=ReentrantCallbackGroup())
+        self.create_timer(1.0 / playback_rate, self._play)
+        self.create_timer(1.0 / status_rate, self._status)
+        self.worker.start()
+        lo, hi = self.settings.speed_limits
+        self.get_logger().info(
+            f"planner for {self.model_id}: {self.settings.intervals} intervals, tolerance {self.settings.tolerance:g}, "
+            f"speeds [{lo:g}, {hi:g}] m/s, cache {self.cache.folder} ({len(self.cache.speeds())} entries)")
+
+    # commands and service -------------------------------------------------------------------
+    def _command(self, msg: Float64) -> None:
+        """A belt-speed command: served from the cache, else queued for the worker."""
+        try:
+            speed = self.settings.check_speed(msg.data)
+        except InputError as err:
+            if repr(msg.data) != self.rejected:
+                self.rejected = repr(msg.data)
+                self.get_logger().error(f"rejected command on {BELT_SPEED_TOPIC}: {err}; keeping the current gait")
+            return
+        self.rejected = None
+        if self.target is not None and speed_key(speed) == speed_key(self.target):
+            return
+        self.target = speed
+        entry = self.cache.get(speed)
+        if entry is not None:
+            self.worker.cancel_command()
+            self._adopt(plan_from_entry(self.model, self.settings, entry))
+        else:
+            self.get_logger().debug(f"command {speed:.3f} m/s: not cached, solving once it holds {self.settle:g} s")
+            self.worker.request(speed, settle=self.settle)
+
+    def _solve(self, request, response):
+        """SolveGait: the cached gait (use_cache), else a solve of its own (waits for it)."""
+        try:
+            speed = self.settings.check_speed(request.belt_speed)
+        except InputError as err:
+            response.success, response.message = False, str(err)
+            return response
+        entry = self.cache.get(speed) if request.use_cache else None
+        if entry is not None:
+            outcome = plan_from_entry(self.model, self.settings, entry)
+        else:
+            waiter = [threading.Event(), None]
+            with self._lock:
+                self._waiters.setdefault(speed_key(speed), []).append(waiter)
+            self.worker.request(speed, keep=True)
+            if not waiter[0].wait(self.service_timeout):
+                response.success, response.message = False, f"no solution within {self.service_timeout:g} s"
+                return response
+            outcome = waiter[1]
+        if isinstance(outcome, str):
+            response.success, response.message = False, outcome
+        else:
+            response.success = outcome.converged
+            response.message = f"{speed:.3f} m/s: " + ("from the cache" if outcome.from_cache else "solved")
+            response.solution = self._solution_msg(outcome)
+        return response
+
+    # worker callbacks (solver thread) --------------------------------------------------------
+    def _resolve(self, speed: float, outcome) -> None:
+        """Answer the service calls waiting for speed with a plan or a failure message."""
+        with self._lock:
+            waiters = self._waiters.pop(speed_key(speed), [])
+        for waiter in waiters:
+            waiter[1] = outcome
+            waiter[0].set()
+
+    def _on_plan(self, plan) -> None:
+        self.solved += 1
+        m = plan.measures
+        self.get_logger().info(f"solved {plan.speed:.3f} m/s: {m['status']}, {m['iterations']} iterations, "
+                               f"{m['solve_time_s']:.1f} s; cached")
+        if self.playback.speed is None or (self.target is not None and speed_key(plan.speed) == speed_key(self.target)):
+            self._adopt(plan)
+        self._resolve(plan.speed, plan)
+
+    def _on_failure(self, speed: float, message: str) -> None:
+        self.last_error = f"{speed:.3f} m/s: {message}"
+        self.get_logger().error(f"solve at {self.last_error}; keeping the current gait")
+        self._resolve(speed, message)
+
+    def _on_progress(self, progress) -> None:
+        if progress.state == "solving" and progress.iteration % LOG_EVERY == 0:
+            self.get_logger().info(f"solving {progress.speed:.3f} m/s: {progress.stage} iteration {progress.iteration}, "
+                                   f"infeasibility {progress.infeasibility:.2e}, {progress.elapsed_s:.1f} s")
+
+    # publishing --------------------------------------------------------------------------------
+    def _adopt(self, plan) -> None:
+        """Play `plan` and publish it (solution and trajectory)."""
+        self.playback.swap(plan, time.monotonic())
+        self.solution_pub.publish(self._solution_msg(plan))
+        self.trajectory_pub.publish(self._trajectory_msg(plan))
+        self.get_logger().info(f"playing {plan.speed:.3f} m/s" + (" (from the cache)" if plan.from_cache else ""))
+
+    def _solution_msg(self, plan) -> GaitSolution:
+        """GaitSolution of a plan (planning.solution_fields), stamped now in the treadmill frame."""
+        fields = solution_fields(self.model, plan, self.model_id)
+        for foot in ("grf_left", "grf_right"):
+            fields[foot] = [Vector3(x=x, y=y, z=z) for x, y, z in fields[foot].tolist()]
+        msg = GaitSolution(**fields)
+        msg.header.stamp, msg.header.frame_id = self.get_clock().now().to_msg(), ROOT
+        return msg
+
+    def _trajectory_msg(self, plan) -> JointTrajectory:
+        """The stride as a JointTrajectory (OpenSim coordinate values and speeds)."""
+        stride = plan.stride
+        names = list(self.model.coordinate_names)
+        q = np.column_stack([stride[value_path(self.model, c)] for c in names])
+        qd = np.column_stack([stride[speed_path(self.model, c)] for c in names])
+        msg = JointTrajectory(joint_names=names)
+        msg.header.stamp, msg.header.frame_id = self.get_clock().now().to_msg(), ROOT
+        msg.points = [JointTrajectoryPoint(positions=p.tolist(), velocities=v.tolist(), time_from_start=_seconds(t))
+                      for p, v, t in zip(q, qd, stride.time - stride.time[0])]
+        return msg
+
+    def _publish_static(self, publisher) -> None:
+        stamp = self.get_clock().now().to_msg()
+        publisher.publish(TFMessage(transforms=[self._transform(t, stamp) for t in tree_transforms(self.model).fixed()]))
+
+    @staticmethod
+    def _transform(transform, stamp) -> TransformStamped:
+        out = TransformStamped()
+        out.header.stamp, out.header.frame_id, out.child_frame_id = stamp, transform.parent, transform.child
+        (out.transform.translation.x, out.transform.translation.y, out.transform.translation.z) = map(
+            float, transform.translation)
+        (out.transform.rotation.x, out.transform.rotation.y, out.transform.rotation.z,
+         out.transform.rotation.w) = map(float, transform.quaternion)
+        return out
+
+    def _play(self) -> None:
+        """Publish the playback's current instant: joint states, transforms, foot wrenches."""
+        sample = self.playback.sample(time.monotonic())
+        stamp = self.get_clock().now().to_msg()
+        belt = belt_transform(sample.belt_x)
+        joints = JointState(name=list(self.model.coordinate_names) + [BELT_JOINT],
+                            position=sample.q.tolist() + [float(belt.translation[0])],
+                            velocity=sample.qd.tolist() + [-(sample.speed or 0.0)])
+        joints.header.stamp = stamp
+        self.joint_pub.publish(joints)
+        transforms = body_transforms(self.model, sample.q, fixed=False) + [belt]
+        self.tf_pub.publish(TFMessage(transforms=[self._transform(t, stamp) for t in transforms]))
+        for foot, (force, torque) in sample.wrench.items():
+            msg = WrenchStamped()
+            msg.header.stamp, msg.header.frame_id = stamp, ROOT
+            msg.wrench.force = Vector3(x=float(force[0]), y=float(force[1]), z=float(force[2]))
+            msg.wrench.torque = Vector3(x=float(torque[0]), y=float(torque[1]), z=float(torque[2]))
+            self.grf_pubs[foot].publish(msg)
+
+    def _status(self) -> None:
+        """DiagnosticArray: OK idle, WARN solving or waiting, ERROR after a failed solve."""
+        p = self.worker.progress
+        playing = self.playback.speed
+        if p.state == "solving":
+            text = f"solving {p.speed:.3f} m/s: {p.stage} iteration {p.iteration}, {p.elapsed_s:.1f} s"
+        elif p.state == "waiting":
+            text = f"waiting for command {p.speed:.3f} m/s to settle"
+        else:
+            text = "idle" + (f", playing {playing:.3f} m/s" if playing is not None else ", no gait yet")
+        level = DiagnosticStatus.WARN if p.state != "idle" else (
+            DiagnosticStatus.ERROR if self.last_error else DiagnosticStatus.OK)
+        values = {"state": p.state, "target_speed_mps": self.target, "playing_speed_mps": playing,
+                  "solving_speed_mps": p.speed, "stage": p.stage, "iteration": p.iteration,
+                  "objective": p.objective, "infeasibility": p.infeasibility, "elapsed_s": p.elapsed_s,
+                  "guess_speed_mps": p.guess_speed, "solved": self.solved,
+                  "cached_speeds": len(self.cache.speeds()), "last_error": self.last_error}
+        status = DiagnosticStatus(level=level, name="treadgait planner", message=text, hardware_id=self.model_id,
+                                  values=[KeyValue(key=k, value="" if v is None else str(v)) for k, v in values.items()])
+        array = DiagnosticArray(status=[status])
+        array.header.stamp = self.get_clock().now().to_msg()
+        self.diagnostics_pub.publish(array)
+
+
+def main(args=None) -> int:
+    """Console script `planner`: exit 0 on SIGINT / SIGTERM, 2 for bad parameters or model."""
+    use_loopback_defaults()
+    rclpy.init(args=args)
+    try:
+        node = PlannerNode()
+    except TreadgaitError as err:
+        print(f"planner: error: {err}", file=sys.stderr)
+        rclpy.try_shutdown()
+        return 2
+    executor = MultiThreadedExecutor(num_threads=3)
+    executor.add_node(node)
+    try:
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        stopped = node.worker.stop()
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown()
+    rclpy.logging.get_logger("planner").info("stopped" if stopped else "stopped; the solver thread did not end")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,151 @@
+"""The planner's solver thread: owns the GaitPredictor, solves one belt speed at a time.
+
+Requests coalesce: a new command replaces the pending one (only the latest command is solved
+next), and it waits `settle` s without a newer command before it starts (a ramp of commands is
+not solved step by step). Kept requests (service calls) are never replaced and go first. Each
+solve is warm-started from the nearest cached solution (none: the tracking problem first); a
+converged one is cached. Results, failures and progress go to callbacks, called from the thread.
+"""
+from __future__ import annotations
+
+import threading
+import time
+from dataclasses import dataclass, replace
+
+from treadgait_ros.errors import TreadgaitError
+from treadgait_ros.planning.cache import SolutionCache
+from treadgait_ros.planning.plan import GaitPlan, plan_from_result
+from treadgait_ros.problems.gait_prediction import GaitPredictor
+from treadgait_ros.problems.gait_problem import Surface
+
+
+@dataclass(frozen=True)
+class Progress:
+    """What the worker does: state 'idle' | 'waiting' | 'solving'; the speed [m/s] being solved
+    (or waited for), stage ('tracking' | 'predictive'), iteration, objective, infeasibility,
+    seconds since the solve started, speed of the warm start (None: from tracking)."""
+
+    state: str = "idle"
+    speed: float | None = None
+    stage: str = ""
+    iteration: int = 0
+    objective: float = float("nan")
+    infeasibility: float = float("nan")
+    elapsed_s: float = 0.0
+    guess_speed: float | None = None
+
+
+class SolveWorker:
+    """Thread that solves requested belt speeds; call start(), request(), stop()."""
+
+    def __init__(self, predictor: GaitPredictor, cache: SolutionCache, on_plan, on_failure,
+                 on_progress=None):
+        """on_plan(GaitPlan), on_failure(speed [m/s], message), on_progress(Progress)."""
+        self.predictor, self.cache = predictor, cache
+        self.on_plan, self.on_failure, self.on_progress = on_plan, on_failure, on_progress
+        self._lock = threading.Condition()
+        self._command: tuple[float, float] | None = None   # (speed, due monotonic time)
+        self._kept: list[float] = []
+        self._stopping = False
+        self._progress = Progress()
+        self._started = 0.0
+        self._thread = threading.Thread(target=self._run, name="gait-solver", daemon=True)
+
+    def start(self) -> None:
+        self._thread.start()
+
+    @property
+    def progress(self) -> Progress:
+        """A snapshot of what the worker is doing."""
+        with self._lock:
+            return self._progress
+
+    def request(self, speed: float, *, settle: float = 0.0, keep: bool = False) -> None:
+        """Solve `speed` [m/s]: as the latest command (replacing a pending one, after `settle` s)
+        or, with keep, as a request that is never replaced."""
+        with self._lock:
+            if keep:
+                self._kept.append(float(speed))
+            else:
+                self._command = (float(speed), time.monotonic() + settle)
+            self._lock.notify_all()
+
+    def cancel_command(self) -> None:
+        """Forget the pending command (it was answered otherwise, e.g. from the cache)."""
+        with self._lock:
+            self._command = None
+
+    def stop(self, timeout: float = 30.0) -> bool:
+        """Stop: pending requests are dropped and a running solve ends at its next iteration.
+        True when the thread has ended within timeout s."""
+        with self._lock:
+            self._stopping = True
+            self._lock.notify_all()
+        if self._thread.is_alive():
+            self._thread.join(timeout)
+        return not self._thread.is_alive()
+
+    def _next(self) -> float | None:
+        """Wait for the next speed to solve (None: stopping)."""
+        with self._lock:
+            while not self._stopping:
+                if self._kept:
+                    return self._kept.pop(0)
+                if self._command is not None:
+                    speed, due = self._command
+                    wait = due - time.monotonic()
+                    if wait <= 0:
+                        self._command = None
+                        return speed
+                    self._set(Progress("waiting", speed))
+                    self._lock.wait(wait)
+                else:
+                    self._set(Progress())
+                    self._lock.wait()
+            return None
+
+    def _set(self, progress: Progress) -> None:
+        """Store (caller holds the lock) and report a progress snapshot."""
+        changed = progress != self._progress
+        self._progress = progress
+        if changed and self.on_progress:
+            self.on_progress(progress)
+
+    def _run(self) -> None:
+        while (speed := self._next()) is not None:
+            try:
+                plan = self._solve(speed)
+            except TreadgaitError as err:
+                self.on_failure(speed, str(err))
+                continue
+            except Exception as err:  # noqa: BLE001 - a solver fault must not end the planner
+                self.on_failure(speed, f"{type(err).__name__}: {err}")
+                continue
+            if self._stopping:
+                return
+            if plan.converged:
+                self.cache.put(speed, plan.half, plan.measures)
+                self.on_plan(plan)
+            else:
+                self.on_failure(speed, f"solver did not converge ({plan.measures['status']}, "
+                                       f"{plan.measures['iterations']} iterations); not cached")
+
+    def _solve(self, speed: float) -> GaitPlan:
+        """One prediction at speed, warm-started from the nearest cached solution."""
+        guess = self.cache.nearest(speed)
+        guess_speed = guess.speed if guess is not None else None
+        with self._lock:
+            self._started = time.monotonic()
+            self._set(Progress("solving", speed, "tracking" if guess is None else "predictive",
+                               guess_speed=guess_speed))
+
+        def report(stage, info):
+            with self._lock:
+                self._set(replace(self._progress, stage=stage, iteration=info.iteration,
+                                  objective=info.objective, infeasibility=info.infeasibility,
+                                  elapsed_s=time.monotonic() - self._started))
+                return self._stopping
+
+        result = self.predictor.predict(Surface("treadmill", speed),
+                                        guess.half if guess is not None else None, report)
+        return plan_from_result(result)

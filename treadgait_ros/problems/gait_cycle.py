@@ -1,0 +1,87 @@
+"""Gait trajectories as data: guesses from reference files, changes of frame, full strides.
+
+Frames: OpenSim ground (x forward, y up). The forward coordinate (pelvis_tx) is the only one
+a change of frame touches.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from treadgait_ros.collocation import Solution
+from treadgait_ros.io.sto import StoTable
+from treadgait_ros.problems.gait_structure import GaitStructure
+from treadgait_ros.problems.naming import activation_path, control_path, speed_path, value_path
+
+
+def reference_guess(model, reference: StoTable, structure: GaitStructure, *, treadmill: bool,
+                    activation: float = 0.1) -> Solution:
+    """The reference coordinates as a Solution: speeds by differentiation, constant
+    activations and excitations, no lumbar torque; forward translation zeroed on a treadmill."""
+    time = reference.time - reference.time[0]
+    states, controls = {}, {}
+    kinds = {c.name: c.kind for c in model.spec.coordinates}
+    for name in model.coordinate_names:
+        values = np.asarray(reference.columns[value_path(model, name)], dtype=float)
+        if reference.in_degrees and kinds[name] == "rotational":
+            values = np.deg2rad(values)
+        if name == structure.forward_coordinate:
+            values = np.zeros_like(values) if treadmill else values - values[0]
+        states[value_path(model, name)] = values
+        states[speed_path(model, name)] = np.gradient(values, time)
+    for m in model.muscle_names:
+        states[activation_path(m)] = np.full(time.size, activation)
+        controls[control_path(m)] = np.full(time.size, activation)
+    for n in model.actuator_names:
+        controls[control_path(n)] = np.zeros(time.size)
+    return Solution(time=time, states=states, controls=controls)
+
+
+def change_frame(solution: Solution, model, structure: GaitStructure, velocity: float) -> Solution:
+    """The same motion seen from a frame moving at -velocity along x (m/s): forward value
+    gains velocity * t, its speed gains velocity, its acceleration is unchanged. Overground ->
+    belt frame of a treadmill at belt velocity vb: velocity = vb."""
+    out = solution.interpolate(solution.time)
+    value = value_path(model, structure.forward_coordinate)
+    speed = speed_path(model, structure.forward_coordinate)
+    out.states[value] = solution.states[value] + velocity * (solution.time - solution.time[0])
+    out.states[speed] = solution.states[speed] + velocity
+    return out
+
+
+def full_stride(solution: Solution, model, structure: GaitStructure) -> Solution:
+    """Two half cycles: the second is the first with left and right swapped and the forward
+    translation continued. Time runs over the whole stride (s); the midpoint is not repeated."""
+    t = solution.time - solution.time[0]
+    half = solution.duration
+    forward = value_path(model, structure.forward_coordinate)
+
+    def mirrored(name: str) -> str:
+        for path in (value_path, speed_path):
+            for coord in model.coordinate_names:
+                if name == path(model, coord):
+                    return path(model, structure.mirror(coord))
+        for muscle in model.muscle_names:
+            if name == activation_path(muscle):
+                return activation_path(structure.mirror(muscle))
+            if name == control_path(muscle):
+                return control_path(structure.mirror(muscle))
+        return name
+
+    def stride(group: dict) -> dict:
+        out = {}
+        for name, values in group.items():
+            second = np.asarray(group[mirrored(name)] if mirrored(name) in group else values)
+            if name == forward:
+                second = second + (values[-1] - values[0])
+            out[name] = np.concatenate([values, second[1:]])
+        return out
+
+    return Solution(
+        time=np.concatenate([t, t[1:] + half]),
+        states=stride(solution.states), controls=stride(solution.controls),
+        derivatives={},
+        parameters=dict(solution.parameters), objective=solution.objective,
+        costs=dict(solution.costs), iterations=solution.iterations, status=solution.status,
+        success=solution.success, solve_time_s=solution.solve_time_s,
+        meta={**solution.meta, "full_stride": True},
+    )

@@ -1,0 +1,200 @@
+"""Predict gait at one speed on one surface: tracking (when there is no guess), prediction,
+the full stride, and its measures.
+
+    result = predict_gait(model, settings, Surface("treadmill", 1.2))
+    result.stride["/jointset/hip_r/hip_flexion_r/value"], result.measures["step_time_s"]
+
+A guess solved on another surface or speed is moved into this problem's frame first
+(gait_cycle.change_frame), so warm starts across speeds and surfaces work as they are.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from treadgait_ros.collocation import Solution, SolverOptions
+from treadgait_ros.io.sto import read_sto
+from treadgait_ros.errors import TreadgaitError
+from treadgait_ros.metrics.gait import GAIT_MEASURES, StrideData, gait_measures
+from treadgait_ros.problems.gait_cycle import change_frame, full_stride, reference_guess
+from treadgait_ros.problems.gait_problem import Surface, predictive_problem, tracking_problem
+from treadgait_ros.problems.gait_settings import GaitSettings
+from treadgait_ros.problems.gait_structure import SIDES, GaitStructure, gait_structure
+from treadgait_ros.problems.naming import speed_path, value_path
+
+JOINT_ANGLES = ("hip_flexion", "knee_angle", "ankle_angle")
+
+
+@dataclass
+class GaitResult:
+    """Prediction on one surface: half-cycle solution, full stride, sampled outputs
+    (per-foot GRF and centre of pressure, heels, COM on the stride points) and measures."""
+
+    surface: Surface
+    half: Solution
+    stride: Solution
+    outputs: dict
+    measures: dict
+    tracking: Solution | None = None
+    stages: dict = field(default_factory=dict)
+
+
+def solver_options(settings: GaitSettings) -> SolverOptions:
+    """IPOPT options of the gait problems."""
+    return SolverOptions(tol=settings.tolerance, max_iter=settings.max_iterations,
+                         extra={"constr_viol_tol": settings.constraint_tolerance})
+
+
+def half_cycle(solution: Solution) -> Solution:
+    """The first half of a full-stride solution; a half-cycle solution as it is."""
+    if not solution.meta.get("full_stride"):
+        return solution
+    mid = solution.time[0] + solution.duration / 2
+    keep = solution.time <= mid + 1e-12
+    half = solution.interpolate(solution.time[keep])
+    half.meta = {k: v for k, v in solution.meta.items() if k != "full_stride"}
+    return half
+
+
+def to_surface(guess: Solution, model, structure: GaitStructure, surface: Surface) -> Solution:
+    """A guess moved into the frame of `surface` (from the belt velocity it was solved at)."""
+    guess = half_cycle(guess)
+    old = float(guess.meta.get("belt_velocity_mps", 0.0))
+    shift = surface.belt_velocity - old
+    return change_frame(guess, model, structure, shift) if shift else guess
+
+
+def stride_outputs(model, structure: GaitStructure, stride: Solution, belt_velocity: float) -> dict:
+    """Per-foot GRF (n, 3) N and centre of pressure (n, 3) m, heel centres (n, 3) m, COM
+    (n, 3) m on the points of a stride, ground frame, from the model's functions."""
+    n = stride.time.size
+    q = np.array([stride[value_path(model, c)] for c in model.coordinate_names])
+    qd = np.array([stride[speed_path(model, c)] for c in model.coordinate_names])
+    def per_point(mapped):
+        """(3, n * nc) mapped output, one block of nc columns a point -> (3, n, nc)."""
+        return np.asarray(mapped).reshape(3, n, model.n_contacts)
+
+    force, point = (per_point(v) for v in model.contact_forces.map(n)(q, qd, belt_velocity))
+    centres = per_point(model.contact_sphere_centres.map(n)(q))
+    out = {"com": np.asarray(model.com_position.map(n)(q)).T}
+    for side in SIDES:
+        idx = list(structure.foot_contacts[side])
+        f = force[:, :, idx]
+        out[f"grf_{side}"] = f.sum(axis=2).T
+        fy = np.maximum(f[1], 0.0)
+        w = fy / np.maximum(fy.sum(axis=1, keepdims=True), 1e-9)
+        out[f"cop_{side}"] = np.einsum("cnk,nk->nc", point[:, :, idx], w)
+        out[f"heel_{side}"] = centres[:, :, structure.heel_contacts[side]].T
+    return out
+
+
+def stride_data(model, structure: GaitStructure, stride: Solution, outputs: dict,
+                belt_velocity: float) -> StrideData:
+    """The inputs of metrics.gait from a stride and its outputs."""
+    angles = {}
+    for joint in JOINT_ANGLES:
+        for side in SIDES:
+            name = f"{joint}_{side}"
+            if name in model.coordinate_names:
+                angles[name] = np.rad2deg(stride[value_path(model, name)])
+    # the femur's angle to the vertical (ground frame): the root rotation plus hip flexion
+    root = [c.name for c in model.spec.joints[0].coordinates if c.kind == "rotational"]
+    if root:
+        tilt = np.rad2deg(stride[value_path(model, root[0])])
+        for side in SIDES:
+            if f"hip_flexion_{side}" in angles:
+                angles[f"thigh_{side}"] = tilt + angles[f"hip_flexion_{side}"]
+    return StrideData(
+        time=stride.time - stride.time[0],
+        grf={s: outputs[f"grf_{s}"] for s in SIDES},
+        heel={s: outputs[f"heel_{s}"] for s in SIDES},
+        com=outputs["com"], angles_deg=angles,
+        body_weight=model.total_mass * -model.gravity[1], belt_velocity=belt_velocity,
+    )
+
+
+def measure(model, settings: GaitSettings, half: Solution, surface: Surface) -> tuple[Solution, dict, dict]:
+    """(full stride, its outputs, measures) of a half-cycle solution."""
+    structure = gait_structure(model)
+    stride = full_stride(half, model, structure)
+    outputs = stride_outputs(model, structure, stride, surface.belt_velocity)
+    try:
+        measures = gait_measures(stride_data(model, structure, stride, outputs, surface.belt_velocity),
+                                 settings.grf_threshold)
+    except TreadgaitError as err:
+        if half.success:
+            raise
+        # the last iterate of a failed solve need not be a gait: say why, keep the rest
+        measures = {key: None for key in GAIT_MEASURES}
+        measures["measures_error"] = str(err)
+    measures.update({
+        "converged": bool(half.success), "status": half.status, "iterations": int(half.iterations),
+        "solve_time_s": float(half.solve_time_s), "objective": float(half.objective),
+        "belt_speed_mps": surface.speed if surface.kind == "treadmill" else 0.0,
+        "walking_speed_mps": surface.speed, "surface": surface.kind,
+        "mesh_intervals": int(half.meta.get("intervals", settings.intervals)),
+    })
+    return stride, outputs, measures
+
+
+class GaitPredictor:
+    """Predictions of one model with one set of settings. Each problem (tracking or
+    predictive, per kind of surface) is built once, with its compiled solver, and serves
+    every speed: only the first solve of each pays the build."""
+
+    def __init__(self, model, settings: GaitSettings):
+        self.model, self.settings = model, settings
+        self.structure = gait_structure(model)
+        self.options = solver_options(settings)
+        self._problems: dict = {}
+        self._reference = None
+
+    @property
+    def reference(self):
+        """The reference coordinates (read once)."""
+        if self._reference is None:
+            self._reference = read_sto(self.settings.reference_file)
+        return self._reference
+
+    def problem(self, kind: str, surface_kind: str):
+        """The built 'tracking' or 'predictive' problem for 'treadmill' or 'overground'."""
+        key = (kind, surface_kind)
+        if key not in self._problems:
+            self._problems[key] = (
+                tracking_problem(self.model, self.settings, surface_kind, self.reference)
+                if kind == "tracking" else predictive_problem(self.model, self.settings, surface_kind))
+        return self._problems[key]
+
+    def track(self, surface: Surface, progress=None) -> Solution:
+        """The tracking solution on this surface (the prediction's default guess)."""
+        start = reference_guess(self.model, self.reference, self.structure,
+                                treadmill=surface.kind == "treadmill")
+        return self.problem("tracking", surface.kind).solve(surface, start, self.options, progress)
+
+    def predict(self, surface: Surface, guess: Solution | None = None, progress=None) -> GaitResult:
+        """Tracking (only without a guess) then prediction; progress(stage, IterationInfo)."""
+        self.settings.check_speed(surface.speed, "walking speed" if surface.kind == "overground"
+                                  else "belt speed")
+
+        def report(stage):
+            return (lambda info: progress(stage, info)) if progress else None
+
+        tracking = None
+        if guess is None:
+            tracking = guess = self.track(surface, report("tracking"))
+        start = to_surface(guess, self.model, self.structure, surface)
+        half = self.problem("predictive", surface.kind).solve(surface, start, self.options,
+                                                              report("predictive"))
+        stride, outputs, measures = measure(self.model, self.settings, half, surface)
+        if tracking is not None:
+            measures["tracking_converged"] = bool(tracking.success)
+            measures["tracking_iterations"] = int(tracking.iterations)
+            measures["tracking_solve_time_s"] = float(tracking.solve_time_s)
+        return GaitResult(surface, half, stride, outputs, measures, tracking)
+
+
+def predict_gait(model, settings: GaitSettings, surface: Surface, guess: Solution | None = None,
+                 progress=None) -> GaitResult:
+    """One prediction with a fresh GaitPredictor (see there)."""
+    return GaitPredictor(model, settings).predict(surface, guess, progress)

@@ -1,0 +1,213 @@
+"""Half-cycle gait problems on a treadmill or overground (paper, Fig. 2b).
+
+Unknowns: coordinates q and speeds qd, muscle activations a (states); muscle excitations e
+and the lumbar actuator's control (controls); accelerations der(qd) tied by the implicit
+multibody residual. Both problems impose bilateral periodicity (right at the end = left at
+the start and vice versa; central coordinates periodic except the forward translation;
+all speeds, activations and the lumbar control).
+
+- tracking: fixed duration, squared error to reference coordinates plus squared activations;
+- predictive: free duration, integral of sum |controls|^3 per distance walked relative to
+  the walking surface, and the average speed of the centre of mass relative to the ground
+  fixed (0 on a treadmill, the walking speed overground).
+
+Treadmill and overground differ only in the surface under the feet: the belt surface moves
+at -speed along ground x (OpenSim frame: x forward, y up). The speed is a fixed parameter of
+the NLP, so one built problem (and its compiled solver) serves every speed.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from treadgait_ros.collocation import (
+    Method,
+    OptimalControlProblem,
+    Solution,
+    SolverOptions,
+    Transcription,
+    solve_transcription,
+)
+from treadgait_ros.errors import InputError
+from treadgait_ros.io.sto import StoTable
+from treadgait_ros.problems.gait_settings import GaitSettings
+from treadgait_ros.problems.gait_structure import SIDES, GaitStructure, gait_structure
+from treadgait_ros.problems.naming import activation_path, control_path, speed_path, value_path
+
+
+@dataclass(frozen=True)
+class Surface:
+    """What the feet walk on: 'treadmill' (belt moving posteriorly at `speed`) or
+    'overground' (fixed ground, walking forward at `speed`); speed in m/s."""
+
+    kind: str
+    speed: float
+
+    def __post_init__(self):
+        if self.kind not in ("treadmill", "overground"):
+            raise InputError(f"surface must be 'treadmill' or 'overground', got {self.kind!r}")
+
+    @property
+    def belt_velocity(self) -> float:
+        """Velocity of the surface along ground x, m/s."""
+        return -self.speed if self.kind == "treadmill" else 0.0
+
+    @property
+    def ground_speed(self) -> float:
+        """Average forward speed of the centre of mass relative to the ground, m/s."""
+        return self.speed if self.kind == "overground" else 0.0
+
+
+SPEED = "walking_speed"  # the NLP parameter: speed relative to the surface, m/s
+
+
+@dataclass
+class GaitProblem:
+    """A built gait problem for one kind of surface: declaration, transcription, outputs."""
+
+    kind: str
+    surface_kind: str
+    ocp: OptimalControlProblem
+    transcription: Transcription
+    structure: GaitStructure
+    outputs: dict  # name -> SX path expression sampled into results
+
+    def solve(self, surface: Surface, guess: Solution | None, options: SolverOptions,
+              progress=None) -> Solution:
+        """Solve at surface.speed from a guess; the solution's meta records kind and surface."""
+        if surface.kind != self.surface_kind:
+            raise InputError(f"this {self.kind} problem is for {self.surface_kind}, not {surface.kind}")
+        self.transcription.fix_parameter(SPEED, surface.speed)
+        sol = solve_transcription(self.transcription, guess, options, progress)
+        sol.meta.update({"kind": self.kind, "surface": surface.kind, "speed_mps": surface.speed,
+                         "belt_velocity_mps": surface.belt_velocity})
+        return sol
+
+    def sample(self, solution: Solution) -> dict[str, np.ndarray]:
+        """Every output expression at every point of a solution of this problem."""
+        return {name: self.transcription.sample(solution, expr) for name, expr in self.outputs.items()}
+
+
+def _coordinate_bounds(model, settings: GaitSettings) -> list[tuple[float, float]]:
+    kinds = {c.name: c.kind for c in model.spec.coordinates}
+    out = []
+    for name in model.coordinate_names:
+        if name in settings.bounds:
+            lo, hi = settings.bounds[name]
+            if kinds[name] == "rotational":
+                lo, hi = np.deg2rad(lo), np.deg2rad(hi)
+        else:
+            lo, hi = model.coordinate_range(name)
+        out.append((lo, hi))
+    return out
+
+
+def _build(model, settings: GaitSettings, surface_kind: str, kind: str) -> tuple:
+    structure = gait_structure(model)
+    Surface(surface_kind, 0.0)  # checks the kind
+    ocp = OptimalControlProblem(f"gait {kind} {surface_kind}")
+    lo, hi = settings.speed_limits
+    speed = ocp.add_parameters([SPEED], lo, hi, guess=0.5 * (lo + hi))
+    belt_velocity = -speed if surface_kind == "treadmill" else ca.SX(0.0)
+    names = model.coordinate_names
+    bounds = _coordinate_bounds(model, settings)
+    forward = structure.forward_coordinate
+    initial = [0.0 if n == forward else None for n in names]
+    q = ocp.add_states([value_path(model, n) for n in names], [b[0] for b in bounds],
+                       [b[1] for b in bounds], initial=initial)
+    qd = ocp.add_states([speed_path(model, n) for n in names], -settings.speed_bound,
+                        settings.speed_bound, scale=2.0)
+    lo, hi = model.muscle_control_bounds
+    a = ocp.add_states([activation_path(m) for m in model.muscle_names], list(lo), list(hi))
+    e = ocp.add_controls([control_path(m) for m in model.muscle_names], list(lo), list(hi))
+    ulo, uhi = model.actuator_control_bounds
+    u = ocp.add_controls([control_path(n) for n in model.actuator_names], list(ulo), list(uhi),
+                         scale=10.0, guess=0.0)
+    ocp.set_der(q, qd)
+    ocp.set_der(a, model.activation_rate(e, a))
+    kinds = {c.name: c.kind for c in model.spec.coordinates}
+    scale = ca.DM([settings.rotational_residual_scale if kinds[n] == "rotational"
+                   else settings.translational_residual_scale for n in names])
+    residual = model.dynamics_residual(q, qd, ocp.der(qd), a, u, belt_velocity)
+    ocp.add_implicit_dynamics(residual / scale)
+    _periodicity(model, ocp, structure)
+
+    force, point = model.contact_forces(q, qd, belt_velocity)
+    outputs = {}
+    for side in SIDES:
+        idx = list(structure.foot_contacts[side])
+        outputs[f"grf_{side}"] = ca.sum2(force[:, idx])
+        outputs[f"heel_{side}"] = model.contact_sphere_centres(q)[:, structure.heel_contacts[side]]
+    outputs["com"] = model.com_position(q)
+    outputs["com_velocity"] = model.com_velocity(q, qd)
+    return ocp, structure, outputs, (q, qd, a, e, u, speed)
+
+
+def _periodicity(model, ocp: OptimalControlProblem, s: GaitStructure) -> None:
+    pairs = []
+    for left, right in s.coordinate_pairs:
+        for path in (value_path, speed_path):
+            pairs += [(path(model, left), path(model, right)), (path(model, right), path(model, left))]
+    for name in s.central_coordinates:
+        if name != s.forward_coordinate:
+            pairs.append((value_path(model, name), value_path(model, name)))
+        pairs.append((speed_path(model, name), speed_path(model, name)))
+    for left, right in s.muscle_pairs:
+        pairs += [(activation_path(left), activation_path(right)),
+                  (activation_path(right), activation_path(left))]
+    pairs += [(control_path(n), control_path(n)) for n in model.actuator_names]
+    ocp.add_periodicity(pairs, name="bilateral periodicity")
+
+
+def _problem(settings, surface_kind, kind, ocp, structure, outputs) -> GaitProblem:
+    method = Method(settings.scheme, settings.intervals)
+    return GaitProblem(kind, surface_kind, ocp, Transcription(ocp, method), structure, outputs)
+
+
+def tracking_problem(model, settings: GaitSettings, surface_kind: str, reference: StoTable) -> GaitProblem:
+    """Track reference coordinates (forward translation zeroed on a treadmill) over the
+    reference's duration, plus squared activations and lumbar control."""
+    ocp, structure, outputs, (q, qd, a, e, u, _) = _build(model, settings, surface_kind, "tracking")
+    duration = float(reference.time[-1] - reference.time[0])
+    ocp.set_final_time(duration)
+    time = reference.time - reference.time[0]
+    errors = []
+    for i, name in enumerate(model.coordinate_names):
+        label = value_path(model, name)
+        if label not in reference.columns:
+            raise InputError(f"reference file lacks column {label!r}")
+        values = np.asarray(reference.columns[label], dtype=float)
+        if reference.in_degrees and {c.name: c.kind for c in model.spec.coordinates}[name] == "rotational":
+            values = np.deg2rad(values)
+        if name == structure.forward_coordinate:
+            if surface_kind == "treadmill":
+                values = np.zeros_like(values)
+            else:
+                values = values - values[0]
+        errors.append(q[i] - ca.pw_lin(ocp.t, ca.DM(time), ca.DM(values)))
+    ocp.add_integral_cost(settings.coordinate_weight * ca.sumsqr(ca.vertcat(*errors)), "tracking")
+    ocp.add_integral_cost(settings.activation_weight * ca.sumsqr(a), "activations")
+    ocp.add_integral_cost(settings.lumbar_weight * ca.sumsqr(u), "lumbar")
+    return _problem(settings, surface_kind, "tracking", ocp, structure, outputs)
+
+
+def predictive_problem(model, settings: GaitSettings, surface_kind: str) -> GaitProblem:
+    """Least integral of sum |controls|^p per distance walked on the surface, at the
+    surface's speed; free half-cycle duration."""
+    ocp, structure, outputs, (q, qd, a, e, u, speed) = _build(model, settings, surface_kind, "predictive")
+    lo, hi = settings.step_time_bounds
+    ocp.set_final_time(lower=lo, upper=hi, guess=0.5 * (lo + hi))
+    com_x = model.com_position(q)[0]
+    travel = ocp.at_tf(com_x) - ocp.at_t0(com_x)
+    ground_speed = speed if surface_kind == "overground" else 0.0
+    ocp.add_boundary_constraint(travel - ground_speed * ocp.tf, 0.0, 0.0, "average speed")
+    # Distance walked relative to the surface: travel - belt_velocity * tf, which equals
+    # speed * tf wherever the average-speed constraint holds; the latter stays positive at
+    # every iterate, so the cost is smooth on the whole search space.
+    distance = speed * ocp.tf
+    p = settings.effort_exponent
+    effort = ocp.integral(ca.sum1(ca.fabs(e) ** p) + ca.sum1(ca.fabs(u) ** p), "effort")
+    ocp.add_cost(effort / distance, "effort per distance")
+    return _problem(settings, surface_kind, "predictive", ocp, structure, outputs)

@@ -1,0 +1,110 @@
+"""Settings of the gait problems (config/gait.yaml), parsed and checked once."""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from treadgait_ros.errors import InputError
+from treadgait_ros.settings import DATA_DIR, default_parameters
+
+
+@dataclass(frozen=True)
+class GaitSettings:
+    """Angles in the YAML are deg; here bounds are SI (rad or m)."""
+
+    model_file: Path
+    reference_file: Path
+    scheme: str
+    intervals: int
+    tolerance: float
+    constraint_tolerance: float
+    max_iterations: int
+    speed_limits: tuple[float, float]
+    step_time_bounds: tuple[float, float]
+    effort_exponent: float
+    coordinate_weight: float
+    activation_weight: float
+    lumbar_weight: float
+    rotational_residual_scale: float
+    translational_residual_scale: float
+    bounds: dict
+    speed_bound: float
+    grf_threshold: float
+
+    def with_overrides(self, **changes) -> "GaitSettings":
+        """A copy with some fields changed, checked again."""
+        out = replace(self, **{k: v for k, v in changes.items() if v is not None})
+        out.check()
+        return out
+
+    def check(self) -> None:
+        """InputError naming the first bad value."""
+        if isinstance(self.intervals, bool) or not isinstance(self.intervals, (int, np.integer)) \
+                or self.intervals < 1:
+            raise InputError(f"mesh intervals must be a positive integer, got {self.intervals!r}")
+        for name in ("tolerance", "constraint_tolerance"):
+            v = getattr(self, name)
+            if not (np.isfinite(v) and v > 0):
+                raise InputError(f"{name} must be positive, got {v!r}")
+        lo, hi = self.speed_limits
+        if not (0 <= lo < hi):
+            raise InputError(f"speed_limits must satisfy 0 <= lower < upper, got {self.speed_limits}")
+        lo, hi = self.step_time_bounds
+        if not (0 < lo < hi):
+            raise InputError(f"step_time_bounds must satisfy 0 < lower < upper, got {self.step_time_bounds}")
+
+    def check_speed(self, speed: float, what: str = "belt speed") -> float:
+        """The speed (m/s) if admissible, else InputError naming it and the limits."""
+        try:
+            v = float(speed)
+        except (TypeError, ValueError):
+            raise InputError(f"{what} must be a number of m/s, got {speed!r}") from None
+        lo, hi = self.speed_limits
+        if not np.isfinite(v) or not lo <= v <= hi:
+            raise InputError(f"{what} {speed!r} m/s is outside the admissible range [{lo}, {hi}] m/s")
+        return v
+
+
+def _resolve(path: str) -> Path:
+    p = Path(path)
+    return p if p.is_absolute() or p.exists() else DATA_DIR / p
+
+
+def load_gait_settings(params: dict | None = None) -> GaitSettings:
+    """Parse the ros__parameters of config/gait.yaml (the package's by default)."""
+    params = params if params is not None else default_parameters("gait.yaml", "treadgait_gait")
+    try:
+        tracking, residual = params["tracking"], params["residual_scale"]
+        bounds = {}
+        for name, pair in params["bounds"].items():
+            if not isinstance(pair, (list, tuple)) or len(pair) != 2 or pair[0] > pair[1]:
+                raise InputError(f"gait settings: bounds.{name} must be [lower, upper], got {pair!r}")
+            bounds[name] = tuple(float(v) for v in pair)
+        settings = GaitSettings(
+            model_file=_resolve(params["model_file"]),
+            reference_file=_resolve(params["reference_file"]),
+            scheme=str(params["scheme"]),
+            intervals=int(params["intervals"]),
+            tolerance=float(params["tolerance"]),
+            constraint_tolerance=float(params["constraint_tolerance"]),
+            max_iterations=int(params["max_iterations"]),
+            speed_limits=tuple(float(v) for v in params["speed_limits"]),
+            step_time_bounds=tuple(float(v) for v in params["step_time_bounds"]),
+            effort_exponent=float(params["effort_exponent"]),
+            coordinate_weight=float(tracking["coordinate_weight"]),
+            activation_weight=float(tracking["activation_weight"]),
+            lumbar_weight=float(tracking["lumbar_weight"]),
+            rotational_residual_scale=float(residual["rotational"]),
+            translational_residual_scale=float(residual["translational"]),
+            bounds=bounds,
+            speed_bound=float(params["speed_bound"]),
+            grf_threshold=float(params["grf_threshold"]),
+        )
+    except KeyError as err:
+        raise InputError(f"gait settings lack {err}") from None
+    except (TypeError, ValueError) as err:
+        raise InputError(f"gait settings: {err}") from None
+    settings.check()
+    return settings

@@ -1,0 +1,80 @@
+"""The whole paper in one run: block motions, tracking, treadmill predictions at three belt
+speeds (each warm-started from its neighbour), overground at the middle speed, and the
+comparisons the paper makes, plus the frame-change check the paper could not make.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from treadgait_ros.metrics.gait_cycle import curve_rmse
+from treadgait_ros.problems.block_motions import MOTIONS, BlockStudy, solve_motion
+from treadgait_ros.problems.gait_prediction import GaitPredictor, GaitResult, measure
+from treadgait_ros.problems.gait_problem import Surface
+from treadgait_ros.problems.gait_settings import GaitSettings
+
+SPEEDS = (0.7, 1.2, 1.8)  # m/s, belt speeds of the paper
+MIDDLE = 1.2
+
+
+@dataclass
+class StudyResult:
+    """Everything the report shows."""
+
+    block: dict = field(default_factory=dict)            # motion -> MotionResult
+    treadmill: dict = field(default_factory=dict)        # speed -> GaitResult
+    tracking: GaitResult | None = None                   # the treadmill tracking solution, measured
+    overground: GaitResult | None = None                 # from its own overground tracking
+    overground_from_treadmill: GaitResult | None = None  # treadmill optimum moved to the ground frame
+    treadmill_from_overground: GaitResult | None = None  # overground optimum moved to the belt frame
+    comparisons: dict = field(default_factory=dict)
+
+
+def _stage(progress, name):
+    return (lambda stage, info: progress(f"{name} {stage}", info)) if progress else None
+
+
+def run_study(block_model, block_study: BlockStudy, gait_model, settings: GaitSettings,
+              progress=None) -> StudyResult:
+    """Run every stage; progress(stage label, IterationInfo) sees every IPOPT iteration."""
+    out = StudyResult()
+    for name in MOTIONS:
+        out.block[name] = solve_motion(block_model, block_study.motions[name], block_study,
+                                       _stage(progress, f"block {name}"))
+    predictor = GaitPredictor(gait_model, settings)
+    mid = predictor.predict(Surface("treadmill", MIDDLE), None, _stage(progress, f"treadmill {MIDDLE}"))
+    out.treadmill[MIDDLE] = mid
+    for speed in sorted((s for s in SPEEDS if s != MIDDLE), key=lambda s: abs(s - MIDDLE)):
+        neighbour = min(out.treadmill, key=lambda s: abs(s - speed))
+        out.treadmill[speed] = predictor.predict(Surface("treadmill", speed), out.treadmill[neighbour].half,
+                                                 _stage(progress, f"treadmill {speed}"))
+    out.treadmill = dict(sorted(out.treadmill.items()))
+    tracking_stride, tracking_outputs, tracking_measures = measure(
+        gait_model, settings, mid.tracking, mid.surface)
+    out.tracking = GaitResult(mid.surface, mid.tracking, tracking_stride, tracking_outputs, tracking_measures)
+    ground = Surface("overground", MIDDLE)
+    out.overground = predictor.predict(ground, None, _stage(progress, "overground"))
+    out.overground_from_treadmill = predictor.predict(ground, mid.half,
+                                                      _stage(progress, "overground from treadmill"))
+    out.treadmill_from_overground = predictor.predict(mid.surface, out.overground.half,
+                                                      _stage(progress, "treadmill from overground"))
+    out.comparisons = compare(gait_model, out)
+    return out
+
+
+def compare(model, r: StudyResult) -> dict:
+    """The paper's comparisons (RMSE over the gait cycle; spatiotemporal differences)."""
+    mid = r.treadmill[MIDDLE]
+
+    def pair(a, b):
+        d = curve_rmse(model, a, b)
+        d["step_length_difference_m"] = abs(a.measures["step_length_m"] - b.measures["step_length_m"])
+        d["step_time_difference_s"] = abs(a.measures["step_time_s"] - b.measures["step_time_s"])
+        d["objectives"] = [a.measures["objective"], b.measures["objective"]]
+        return d
+
+    return {
+        "tracked_vs_predicted": curve_rmse(model, r.tracking, mid),
+        "treadmill_vs_overground_independent": pair(mid, r.overground),
+        "treadmill_vs_overground_frame_change": pair(mid, r.overground_from_treadmill),
+        "overground_vs_treadmill_frame_change": pair(r.overground, r.treadmill_from_overground),
+    }
