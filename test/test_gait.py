@@ -129,6 +129,29 @@ def test_cli_predict_from_a_guess(tmp_path, runs):
     grf = read_sto(out / "grf.sto")
     assert {"ground_force_r_vy", "ground_force_l_px", "ground_torque_r_z"} <= set(grf.columns)
     assert (out / "gait.png").read_bytes()[:4] == b"\x89PNG"
+    opened_by_opensim(out / "stride.sto", out / "grf.sto")
+
+
+OPENSIM_READS = """
+import sys, opensim
+model = opensim.Model(sys.argv[1]); model.initSystem()
+states = opensim.TimeSeriesTable(sys.argv[2])
+traj = opensim.StatesTrajectory.createFromStatesTable(model, states, True, True)
+grf = opensim.Storage(sys.argv[3])
+print(traj.getSize(), states.getNumRows(), grf.getSize())
+"""
+
+
+def opened_by_opensim(stride_sto, grf_sto):
+    """OpenSim 4.6 (own process) reads the stride as the model's states and the GRF file."""
+    from treadgait_ros.oracle.runner import clean_env, opensim_python
+
+    proc = subprocess.run([str(opensim_python()), "-c", OPENSIM_READS, str(SETTINGS.model_file),
+                           str(stride_sto), str(grf_sto)], env=clean_env(), capture_output=True,
+                          text=True, timeout=300, cwd=stride_sto.parent)
+    assert proc.returncode == 0, proc.stderr[-1500:]
+    n_traj, n_rows, n_grf = (int(v) for v in proc.stdout.split()[-3:])
+    assert n_traj == n_rows == n_grf > 0
 
 
 @pytest.mark.parametrize("speed, shown", [("-1", "-1"), ("nan", "nan"), ("100", "100")])
