@@ -15,6 +15,7 @@ setup(
         ("share/" + PACKAGE, ["package.xml"]),
         ("share/" + PACKAGE + "/config", glob("config/*.yaml") + glob("config/*.xml")),
         ("share/" + PACKAGE + "/config/schedules", glob("config/schedules/*.yaml")),
+        ("share/" + PACKAGE + "/launch", glob("launch/*.launch.py")),
     ],
     install_requires=["setuptools"],
     zip_safe=False,
@@ -27,6 +28,7 @@ setup(
             "treadgait = treadgait_ros.cli.main:main",
             "protocol = treadgait_ros.nodes.protocol:main",
             "recorder = treadgait_ros.nodes.recorder:main",
+            "planner = treadgait_ros.nodes.planner:main",
         ],
     },
 )

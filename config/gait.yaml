@@ -5,7 +5,7 @@ treadgait_gait:
     model_file: moco2d/2D_gait.osim                    # in treadgait_ros/data unless a path is given
     reference_file: moco2d/referenceCoordinates.sto    # half a gait cycle, from Falisse et al. 2019
     scheme: radau                                      # Radau IIA, 3 points an interval: damps contact chatter
-    intervals: 25
+    intervals: 50
     tolerance: 1.0e-4
     constraint_tolerance: 1.0e-4
     max_iterations: 1500

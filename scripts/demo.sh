@@ -1,10 +1,7 @@
 #!/usr/bin/env bash
-# Sets everything up, then runs the main job on the bundled model; results go to ${1:-out/demo}.
+# The main job: sets everything up, then runs the ROS demo on the bundled model (planner,
+# protocol 0.7 -> 1.2 -> 1.8 m/s and recorder on loopback-only DDS), leaving an MCAP bag to
+# open in Foxglove, the validation of the bag and plots in ${1:-out/demo}.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-OUT=${1:-out/demo}
-bash scripts/setup.sh
-source scripts/ros_env.sh
-export MPLBACKEND=Agg
-.venv/bin/treadgait block --motion all --out "$OUT/block"
-echo "[demo] results in $OUT"
+OUT=${1:-out/demo} exec bash scripts/demo_ros.sh

@@ -12,6 +12,9 @@ for _pkg in treadgait_msgs tf2_msgs; do
     *":$_here/.venv:"*) ;;
     *) export AMENT_PREFIX_PATH="$_here/.venv${AMENT_PREFIX_PATH:+:$AMENT_PREFIX_PATH}" ;;
   esac
+  # colcon's package.sh reads variables that may be unset: let it, also under a caller's set -u
+  case $- in *u*) _nounset=1; set +u ;; *) _nounset= ;; esac
   COLCON_CURRENT_PREFIX="$_here/install/$_pkg" . "$_here/install/$_pkg/share/$_pkg/package.sh"
+  [ -z "$_nounset" ] || set -u
 done
-unset _pkg _here
+unset _pkg _here _nounset

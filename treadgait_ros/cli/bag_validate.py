@@ -64,7 +64,7 @@ def add_parser(subparsers) -> None:
     p.set_defaults(func=run)
 
 
-def _typestore(reader: BagReader):
+def bag_typestore(reader: BagReader):
     """A rosbags typestore knowing every type the bag's schemas define."""
     store = get_typestore(Stores.ROS2_JAZZY)
     for topic in reader.topics.values():
@@ -97,7 +97,7 @@ def recompute(bag: Path, model, settings, expected_model_id: str) -> list[Record
     messages = [m for m in reader.read_all() if m.topic == SOLUTION_TOPIC]
     if not messages:
         raise InputError(f"bag '{bag}': no {SOLUTION_TOPIC} message")
-    store = _typestore(reader)
+    store = bag_typestore(reader)
     structure = gait_structure(model)
     out = []
     for record in messages:
@@ -148,7 +148,7 @@ def _timeline(bag: Path, gaits: list[RecordedGait], body_weight: float, path: Pa
 
     reader = BagReader(bag)
     messages = reader.read_all()
-    store = _typestore(reader)
+    store = bag_typestore(reader)
     t0 = min(m.log_time_ns for m in messages) * 1e-9
     series: dict[str, list] = {"/treadmill/belt_speed_cmd": [], "/grf/left": [], "/grf/right": []}
     for m in messages:
@@ -167,7 +167,8 @@ def _timeline(bag: Path, gaits: list[RecordedGait], body_weight: float, path: Pa
             bottom.plot(*zip(*series[topic]), lw=0.8, label=f"{topic} force z")
     bottom.set_ylabel("played vertical GRF (BW)")
     bottom.set_xlabel("time since the first recorded message (s)")
-    bottom.legend()
+    if bottom.lines:
+        bottom.legend()
     for ax in (top, bottom):
         ax.grid(alpha=0.3)
     fig.tight_layout()
@@ -184,7 +185,7 @@ def run(args) -> int:
     settings = load_gait_settings(params).with_overrides(model_file=args.model)
     edits = ModelEdits.from_yaml(args.edits) if args.edits else None
     model = load_model(settings.model_file, edits)
-    expected = model_id(settings.model_file) + ("+edits" if edits else "")
+    expected = model_id(settings.model_file, edits)
     gaits = recompute(args.bag, model, settings, expected)
     report = []
     for g in gaits:

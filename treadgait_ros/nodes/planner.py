@@ -4,7 +4,8 @@ Subscribes to std_msgs/Float64 /treadmill/belt_speed_cmd [m/s, + = belt moving p
 a NaN, negative or out-of-limit command is logged as an error and ignored. A new speed is served
 from the disk cache at once, else solved in the worker thread (planning.worker: the latest command
 only, once it has held `settle_time` s, warm-started from the nearest cached gait). Serves
-treadgait_msgs/SolveGait /gait/solve. Publishes, for the commanded speed's gait:
+treadgait_msgs/SolveGait /gait/solve. A new gait (served or solved) is played and published unless
+the commanded speed's gait already plays (a late solve of an older command is only cached). Publishes:
   /gait/solution      treadgait_msgs/GaitSolution (transient local)
   /gait/trajectory    trajectory_msgs/JointTrajectory, the stride (transient local)
 and at `playback_rate` the gait playing (the last good one while a solve runs; planning.playback):
@@ -18,6 +19,7 @@ at `status_rate`: /diagnostics diagnostic_msgs/DiagnosticArray with the solver's
 from __future__ import annotations
 
 import math
+import signal
 import sys
 import threading
 import time
@@ -29,7 +31,7 @@ from builtin_interfaces.msg import Duration
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import TransformStamped, Vector3, WrenchStamped
 from rclpy.callback_groups import ReentrantCallbackGroup
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
@@ -39,9 +41,10 @@ from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 from treadgait_msgs.msg import GaitSolution
 from treadgait_msgs.srv import SolveGait
 
-from treadgait_ros.errors import InputError, TreadgaitError
+from treadgait_ros.errors import InputError
 from treadgait_ros.models import ModelEdits, load_model
-from treadgait_ros.nodes import BELT_SPEED_TOPIC, declare, use_loopback_defaults
+from treadgait_ros.nodes import BELT_SPEED_TOPIC, declare
+from treadgait_ros.nodes.lifecycle import SHUTDOWN, close, create
 from treadgait_ros.planning import (GaitPlayback, SolutionCache, SolveWorker, model_id, plan_from_entry,
                                     solution_fields, speed_key)
 from treadgait_ros.problems.gait_prediction import GaitPredictor
@@ -92,6 +95,7 @@ class PlannerNode(Node):
         playback_rate = declare(self, "playback_rate", 50.0, "Hz of /joint_states, /tf and /grf/* playback")
         status_rate = declare(self, "status_rate", 2.0, "Hz of /diagnostics")
         self.service_timeout = declare(self, "service_timeout", 600.0, "s a /gait/solve call waits for its solve")
+        warmup = declare(self, "warmup_speed", 0.0, "m/s solved (or read from the cache) and played at startup; 0: none")
         for name, value in (("playback_rate", playback_rate), ("status_rate", status_rate)):
             if not value > 0:
                 raise InputError(f"parameter '{name}' must be > 0 Hz, got {value}")
@@ -101,9 +105,10 @@ class PlannerNode(Node):
         self.settings = load_gait_settings(params).with_overrides(
             intervals=intervals or None, tolerance=tolerance or None,
             model_file=_model_file(model_file) if model_file else None, speed_limits=(min_speed, max_speed))
+        warmup = self.settings.check_speed(warmup, "parameter 'warmup_speed'") if warmup else None
         edits = ModelEdits.from_yaml(edits_file) if edits_file else None
         self.model = load_model(self.settings.model_file, edits)
-        self.model_id = model_id(self.settings.model_file) + ("+edits" if edits else "")
+        self.model_id = model_id(self.settings.model_file, edits)
         self.cache = SolutionCache(cache_folder, self.settings, edits)
 
         self.playback = GaitPlayback(self.model)
@@ -133,6 +138,8 @@ class PlannerNode(Node):
         self.get_logger().info(
             f"planner for {self.model_id}: {self.settings.intervals} intervals, tolerance {self.settings.tolerance:g}, "
             f"speeds [{lo:g}, {hi:g}] m/s, cache {self.cache.folder} ({len(self.cache.speeds())} entries)")
+        if warmup is not None:   # once the executor spins, like any command
+            self._warmup_timer = self.create_timer(0.0, lambda: self._warm_up(warmup))
 
     # commands and service -------------------------------------------------------------------
     def _command(self, msg: Float64) -> None:
@@ -148,6 +155,10 @@ class PlannerNode(Node):
         if self.target is not None and speed_key(speed) == speed_key(self.target):
             return
         self.target = speed
+        playing = self.playback.speed
+        if playing is not None and speed_key(playing) == speed_key(speed):
+            self.worker.cancel_command()
+            return   # already playing (e.g. the warm-up gait)
         entry = self.cache.get(speed)
         if entry is not None:
             self.worker.cancel_command()
@@ -155,6 +166,16 @@ class PlannerNode(Node):
         else:
             self.get_logger().debug(f"command {speed:.3f} m/s: not cached, solving once it holds {self.settle:g} s")
             self.worker.request(speed, settle=self.settle)
+
+    def _warm_up(self, speed: float) -> None:
+        """Play the gait of speed before any command: from the cache, else solved first."""
+        self._warmup_timer.cancel()
+        entry = self.cache.get(speed)
+        if entry is not None:
+            self._adopt(plan_from_entry(self.model, self.settings, entry))
+        else:
+            self.get_logger().info(f"warming up: solving {speed:.3f} m/s before any command")
+            self.worker.request(speed, keep=True)
 
     def _solve(self, request, response):
         """SolveGait: the cached gait (use_cache), else a solve of its own (waits for it)."""
@@ -197,8 +218,11 @@ class PlannerNode(Node):
         m = plan.measures
         self.get_logger().info(f"solved {plan.speed:.3f} m/s: {m['status']}, {m['iterations']} iterations, "
                                f"{m['solve_time_s']:.1f} s; cached")
-        if self.playback.speed is None or (self.target is not None and speed_key(plan.speed) == speed_key(self.target)):
-            self._adopt(plan)
+        playing, target = self.playback.speed, self.target
+        if playing is not None and target is not None and speed_key(playing) == speed_key(target) != speed_key(plan.speed):
+            self.get_logger().info(f"not playing {plan.speed:.3f} m/s: the commanded {target:.3f} m/s plays")
+        else:
+            self._adopt(plan)   # the commanded gait, or at least more recent than the one playing
         self._resolve(plan.speed, plan)
 
     def _on_failure(self, speed: float, message: str) -> None:
@@ -299,25 +323,20 @@ class PlannerNode(Node):
 
 def main(args=None) -> int:
     """Console script `planner`: exit 0 on SIGINT / SIGTERM, 2 for bad parameters or model."""
-    use_loopback_defaults()
-    rclpy.init(args=args)
-    try:
-        node = PlannerNode()
-    except TreadgaitError as err:
-        print(f"planner: error: {err}", file=sys.stderr)
-        rclpy.try_shutdown()
+    node = create("planner", PlannerNode, args)
+    if node is None:
         return 2
     executor = MultiThreadedExecutor(num_threads=3)
     executor.add_node(node)
     try:
         executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
+    except SHUTDOWN:
         pass
     finally:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)   # a second interrupt must not cut the cleanup short
         stopped = node.worker.stop()
         executor.shutdown()
-        node.destroy_node()
-        rclpy.try_shutdown()
+        close(node)
     rclpy.logging.get_logger("planner").info("stopped" if stopped else "stopped; the solver thread did not end")
     return 0
 

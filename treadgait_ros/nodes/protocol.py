@@ -9,8 +9,6 @@ from __future__ import annotations
 import sys
 import time
 
-import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from std_msgs.msg import Float64
 from std_srvs.srv import Trigger
@@ -18,7 +16,8 @@ from treadgait_msgs.msg import ProtocolStatus
 
 from treadgait_ros.errors import InputError
 from treadgait_ros.nodes import (BELT_SPEED_TOPIC, PROTOCOL_SERVICE_PREFIX, PROTOCOL_STATUS_TOPIC, declare,
-                                 resolve_config_file, use_loopback_defaults)
+                                 resolve_config_file)
+from treadgait_ros.nodes.lifecycle import close, create, spin_while
 from treadgait_ros.protocols.clock import ProtocolClock, State
 from treadgait_ros.protocols.schedule import load_schedule
 
@@ -97,22 +96,13 @@ class ProtocolNode(Node):
 
 def main(args=None) -> int:
     """Console script `protocol`: exit 0 when done or interrupted, 2 for a bad schedule."""
-    use_loopback_defaults()
-    rclpy.init(args=args)
-    try:
-        node = ProtocolNode()
-    except InputError as err:
-        print(f"protocol: error: {err}", file=sys.stderr)
-        rclpy.try_shutdown()
+    node = create("protocol", ProtocolNode, args)
+    if node is None:
         return 2
     try:
-        while rclpy.ok() and not (node.exit_on_finish and node.finished):
-            rclpy.spin_once(node, timeout_sec=0.1)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        spin_while(node, lambda: not (node.exit_on_finish and node.finished))
     finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+        close(node)
     return 0
 
 

@@ -14,12 +14,11 @@ import time
 from pathlib import Path
 
 import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
 from treadgait_ros.errors import InputError
-from treadgait_ros.nodes import (BELT_SPEED_TOPIC, PROTOCOL_STATUS_TOPIC, declare, message_class,
-                                 use_loopback_defaults)
+from treadgait_ros.nodes import BELT_SPEED_TOPIC, PROTOCOL_STATUS_TOPIC, declare, message_class
+from treadgait_ros.nodes.lifecycle import close, create, spin_while
 from treadgait_ros.nodes.qos import matching_qos, offered_profiles
 from treadgait_ros.recording.writer import BagFullError, BagWriter
 
@@ -115,23 +114,14 @@ class RecorderNode(Node):
 
 def main(args=None) -> int:
     """Console script `recorder`: exit 0 on SIGINT / SIGTERM, 1 if the bag filled, 2 for bad parameters."""
-    use_loopback_defaults()
-    rclpy.init(args=args)
-    try:
-        node = RecorderNode()
-    except InputError as err:
-        print(f"recorder: error: {err}", file=sys.stderr)
-        rclpy.try_shutdown()
+    node = create("recorder", RecorderNode, args)
+    if node is None:
         return 2
     try:
-        while rclpy.ok() and node.error is None:
-            rclpy.spin_once(node, timeout_sec=0.1)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        spin_while(node, lambda: node.error is None)
     finally:
         summary = node.close()
-        node.destroy_node()
-        rclpy.try_shutdown()
+        close(node)
     # after shutdown: a plain logger, since the node's /rosout publisher is gone
     logger = rclpy.logging.get_logger("recorder")
     (logger.error if node.error else logger.info)(summary)

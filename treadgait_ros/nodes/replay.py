@@ -10,13 +10,12 @@ from __future__ import annotations
 import sys
 import time
 
-import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 from treadgait_ros.errors import InputError
-from treadgait_ros.nodes import declare, message_class, use_loopback_defaults
+from treadgait_ros.nodes import declare, message_class
+from treadgait_ros.nodes.lifecycle import close, create, spin_while
 from treadgait_ros.nodes.qos import matching_qos, profiles_from_yaml
 from treadgait_ros.recording.reader import BagReader
 
@@ -115,24 +114,16 @@ def main(args=None, overrides: list[Parameter] | None = None) -> int:
 
     overrides: parameter values that take precedence over --ros-args ones.
     """
-    use_loopback_defaults()
-    rclpy.init(args=args)
-    try:
-        node = ReplayNode(parameter_overrides=overrides or [])
-    except InputError as err:
-        print(f"replay: error: {err}", file=sys.stderr)
-        rclpy.try_shutdown()
+    node = create("replay", lambda: ReplayNode(parameter_overrides=overrides or []), args)
+    if node is None:
         return 2
     try:
-        while rclpy.ok() and not node.done:
-            rclpy.spin_once(node, timeout_sec=TICK)
-        node.get_logger().info(f"replayed {node.published} messages")
-        time.sleep(0.5)  # let the middleware deliver the last messages before the publishers go
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        spin_while(node, lambda: not node.done, TICK)
+        if node.done:
+            node.get_logger().info(f"replayed {node.published} messages")
+            time.sleep(0.5)  # let the middleware deliver the last messages before the publishers go
     finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+        close(node)
     return 0
 
 

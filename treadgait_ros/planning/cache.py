@@ -37,9 +37,14 @@ def file_digest(path: Path) -> str:
         raise InputError(f"cannot read {path} to key the solution cache: {err}") from None
 
 
-def model_id(model_file: Path) -> str:
-    """`<file stem>@<first 12 hex of its sha256>`: names a model file by name and content."""
-    return f"{Path(model_file).stem}@{file_digest(model_file)[:12]}"
+def model_id(model_file: Path, edits: ModelEdits | None = None) -> str:
+    """`<file stem>@<12 hex of its sha256>`, `+edits@<8 hex>` for edits other than none: names a
+    model by its file's name and content and its edits."""
+    name = f"{Path(model_file).stem}@{file_digest(model_file)[:12]}"
+    if edits is None or edits == ModelEdits():
+        return name
+    text = json.dumps(asdict(edits), sort_keys=True)
+    return f"{name}+edits@{hashlib.sha256(text.encode('utf-8')).hexdigest()[:8]}"
 
 
 def cache_key(settings: GaitSettings, edits: ModelEdits | None = None) -> str:

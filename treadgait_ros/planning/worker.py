@@ -124,14 +124,21 @@ class SolveWorker:
             if self._stopping:
                 return
             if plan.converged:
-                self.cache.put(speed, plan.half, plan.measures)
+                try:
+                    self.cache.put(speed, plan.half, plan.measures)
+                    unsaved = None
+                except OSError as err:   # e.g. a full disk: the gait still plays
+                    unsaved = f"solved, but not cached: {err}"
                 self.on_plan(plan)
+                if unsaved:
+                    self.on_failure(speed, unsaved)
             else:
                 self.on_failure(speed, f"solver did not converge ({plan.measures['status']}, "
                                        f"{plan.measures['iterations']} iterations); not cached")
 
-    def _solve(self, speed: float) -> GaitPlan:
-        """One prediction at speed, warm-started from the nearest cached solution."""
+    def _solve(self, speed: float) -> GaitPlan | None:
+        """One prediction at speed, warm-started from the nearest cached solution (none: from the
+        tracking solution); None if stopped meanwhile."""
         guess = self.cache.nearest(speed)
         guess_speed = guess.speed if guess is not None else None
         with self._lock:
@@ -146,6 +153,10 @@ class SolveWorker:
                                   elapsed_s=time.monotonic() - self._started))
                 return self._stopping
 
-        result = self.predictor.predict(Surface("treadmill", speed),
-                                        guess.half if guess is not None else None, report)
-        return plan_from_result(result)
+        surface = Surface("treadmill", speed)
+        start = guess.half if guess is not None else None
+        if start is None:   # the tracking problem first, as predict() would, but a stop ends the solve here
+            start = self.predictor.track(surface, lambda info: report("tracking", info))
+            if self._stopping:
+                return None
+        return plan_from_result(self.predictor.predict(surface, start, report))

@@ -1,0 +1,72 @@
+#!/usr/bin/env bash
+# The ROS demo: recorder, planner and protocol (0.7 -> 1.2 -> 1.8 m/s) on loopback-only DDS.
+# The planner first warms up at the first stage's speed (builds its solver, solves or reads that
+# gait), then the schedule runs to its end; the later speeds are solved while the belt runs, warm-
+# started from the cache. The script waits until the planner has published a gait for each of the
+# three speeds, stops the nodes with SIGINT, validates the bag (treadgait bag-validate) and plots.
+# Results in ${OUT:-out/demo}: bag/ (open bag/*.mcap in Foxglove: 3D panel, /robot_description,
+# frame "treadmill"), gait.png, timeline.png, validation.txt and the nodes' logs.
+#   INTERVALS   planner mesh intervals (default 10: a few minutes on 2 cores)
+#   CACHE       planner solution cache (default $OUT/cache; delete it to solve everything again)
+#   SKIP_SETUP  set to 1 to skip scripts/setup.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+OUT=${OUT:-out/demo}
+INTERVALS=${INTERVALS:-10}
+CACHE=${CACHE:-$OUT/cache}
+SPEEDS=(0.700 1.200 1.800)    # the stages of config/schedules/speeds_0.7_1.2_1.8.yaml
+SOLVE_TIMEOUT=${SOLVE_TIMEOUT:-600}   # s after the schedule's end to wait for the last gait
+[ "${SKIP_SETUP:-0}" = 1 ] || bash scripts/setup.sh
+source scripts/ros_env.sh
+export MPLBACKEND=Agg
+mkdir -p "$OUT"
+rm -rf "$OUT/bag"
+cat > "$OUT/planner_demo.yaml" <<EOF
+planner:
+  ros__parameters:
+    intervals: $INTERVALS
+    cache_folder: $CACHE
+    warmup_speed: ${SPEEDS[0]}   # the first stage's gait is ready (and the solver built) before the belt starts
+EOF
+
+PIDS=()
+stop_all() {   # SIGINT to the nodes this script started, each by its process id, then wait
+  for pid in "${PIDS[@]}"; do kill -INT "$pid" 2>/dev/null || true; done
+  for pid in "${PIDS[@]}"; do wait "$pid" 2>/dev/null || true; done
+  PIDS=()
+}
+trap stop_all EXIT
+
+wait_for_line() {   # wait_for_line FILE TEXT TIMEOUT_S
+  local deadline=$((SECONDS + $3))
+  until grep -qF -- "$2" "$1"; do
+    if [ $SECONDS -ge "$deadline" ]; then echo "[demo] no '$2' in $1 within $3 s" >&2; return 1; fi
+    sleep 0.5
+  done
+}
+
+echo "[demo] ROS_DOMAIN_ID=$ROS_DOMAIN_ID, planner mesh $INTERVALS intervals, cache $CACHE"
+.venv/bin/recorder --ros-args --params-file config/recorder.yaml -p "output:=$OUT/bag" >"$OUT/recorder.log" 2>&1 &
+PIDS+=($!)
+.venv/bin/planner --ros-args --params-file config/planner.yaml --params-file "$OUT/planner_demo.yaml" \
+  >"$OUT/planner.log" 2>&1 &
+PIDS+=($!)
+wait_for_line "$OUT/planner.log" "[planner]: planner for" 60
+echo "[demo] planner warming up at ${SPEEDS[0]} m/s (solver build, tracking, prediction; instant when cached)"
+wait_for_line "$OUT/planner.log" "[planner]: playing ${SPEEDS[0]} m/s" "$SOLVE_TIMEOUT"
+.venv/bin/protocol --ros-args --params-file config/protocol.yaml -p exit_on_finish:=true -p start_delay:=2.0 \
+  >"$OUT/protocol.log" 2>&1 &
+PROTOCOL=$!
+PIDS+=($PROTOCOL)
+echo "[demo] running the schedule (about 66 s); planner progress in $OUT/planner.log"
+wait "$PROTOCOL"
+grep -F "finished at" "$OUT/protocol.log"
+for speed in "${SPEEDS[@]}"; do
+  wait_for_line "$OUT/planner.log" "[planner]: playing $speed m/s" "$SOLVE_TIMEOUT"
+  echo "[demo] planner published $speed m/s: $(grep -F "solved $speed m/s" "$OUT/planner.log" | tail -1 | sed 's/.*\]: //' || true)"
+done
+sleep 2   # a few seconds of the last gait's playback
+stop_all
+tail -1 "$OUT/recorder.log"
+.venv/bin/treadgait bag-validate "$OUT/bag" --plots "$OUT" | tee "$OUT/validation.txt"
+echo "[demo] results in $OUT: bag/ (Foxglove), gait.png, timeline.png, validation.txt"

@@ -1,0 +1,104 @@
+"""`treadgait bag-validate`: recomputed measures agree with a bag's GaitSolutions; tampering is caught."""
+from __future__ import annotations
+
+import json
+import struct
+
+import numpy as np
+import pytest
+
+from ros_env import MSGS_PREFIX, VENV_BIN, requires_msgs
+from treadgait_ros.cli.main import main as treadgait
+from treadgait_ros.models import load_model
+from treadgait_ros.planning import model_id, plan_from_result, solution_fields
+from treadgait_ros.problems.gait_prediction import GaitPredictor
+from treadgait_ros.problems.gait_problem import Surface
+from treadgait_ros.problems.gait_settings import load_gait_settings
+from treadgait_ros.recording.typedefs import MessageDefinitions
+from treadgait_ros.recording.writer import BagWriter
+
+pytestmark = requires_msgs   # the GaitSolution definition comes from the built treadgait_msgs
+
+TYPE = "treadgait_msgs/msg/GaitSolution"
+T0 = 1_700_000_000_000_000_000  # ns
+
+
+@pytest.fixture(scope="module")
+def solved():
+    """(model, GaitSolution fields) of one small solve at 1.1 m/s."""
+    settings = load_gait_settings().with_overrides(intervals=8)
+    model = load_model(settings.model_file)
+    result = GaitPredictor(model, settings).predict(Surface("treadmill", 1.1))
+    assert result.measures["converged"]
+    return model, solution_fields(model, plan_from_result(result), model_id(settings.model_file))
+
+
+def write_bag(path, fields_list, extra_topic=False):
+    """A bag of GaitSolution messages with these fields (and a Float64 topic if asked)."""
+    definitions = MessageDefinitions([MSGS_PREFIX, VENV_BIN.parent])
+    definitions.get(TYPE)
+    store = definitions.typestore
+    types = store.types
+    with BagWriter(path, definitions=definitions) as writer:
+        writer.add_topic("/gait/solution", TYPE)
+        if extra_topic:
+            writer.add_topic("/treadmill/belt_speed_cmd", "std_msgs/msg/Float64")
+            writer.write("/treadmill/belt_speed_cmd", b"\x00\x01\x00\x00" + struct.pack("<d", 1.1), T0)
+        for i, fields in enumerate(fields_list):
+            values = dict(fields)
+            for name in ("time", "positions", "velocities", "activations", "measure_values"):
+                values[name] = np.asarray(values[name], dtype=np.float64)
+            for foot in ("grf_left", "grf_right"):
+                values[foot] = [types["geometry_msgs/msg/Vector3"](x=x, y=y, z=z) for x, y, z in values[foot].tolist()]
+            header = types["std_msgs/msg/Header"](stamp=types["builtin_interfaces/msg/Time"](sec=i, nanosec=0),
+                                                  frame_id="treadmill")
+            msg = types[TYPE](header=header, **values)
+            writer.write("/gait/solution", bytes(store.serialize_cdr(msg, TYPE)), T0 + (i + 1) * 10**9)
+    return path
+
+
+def test_recorded_solutions_agree(tmp_path, solved, capsys):
+    _, fields = solved
+    bag = write_bag(tmp_path / "bag", [fields, {**fields, "from_cache": True}], extra_topic=True)
+    assert treadgait(["bag-validate", str(bag), "--plots", str(tmp_path / "plots")]) == 0
+    out = capsys.readouterr().out
+    assert "2 gait solutions" in out and out.count("1.100 m/s") == 2 and "DISAGREES" not in out
+    assert (tmp_path / "plots" / "gait.png").stat().st_size > 10_000
+    assert (tmp_path / "plots" / "timeline.png").stat().st_size > 10_000
+
+
+def test_a_changed_measure_or_grf_is_reported(tmp_path, solved, capsys):
+    _, fields = solved
+    values = list(fields["measure_values"])
+    values[fields["measure_names"].index("step_length_m")] += 1e-3       # 1 mm
+    grf = fields["grf_right"].copy()
+    grf[3, 2] += 1.0                                                      # 1 N on one sample
+    bag = write_bag(tmp_path / "bag", [fields, {**fields, "measure_values": values}, {**fields, "grf_right": grf}])
+    assert treadgait(["bag-validate", str(bag), "--json"]) == 1
+    report = json.loads(capsys.readouterr().out)
+    assert [r["agrees"] for r in report["results"]] == [True, False, False]
+    assert report["results"][1]["worst"] == "step_length_m"
+    bad = {row["name"]: row for row in report["results"][2]["rows"] if not row["agrees"]}
+    assert list(bad) == ["grf_max_gap_n"] and bad["grf_max_gap_n"]["recomputed"] == pytest.approx(1.0)
+    # a tolerance wide enough for the tampering accepts the bag
+    assert treadgait(["bag-validate", str(bag), "--atol", "2.0"]) == 0
+
+
+@pytest.mark.parametrize("case", ["other model", "no solutions", "no bag", "missing measure"])
+def test_bad_input_exits_2_or_1(tmp_path, solved, case, capsys):
+    _, fields = solved
+    if case == "other model":
+        bag, code, text = write_bag(tmp_path / "bag", [{**fields, "model_id": "2D_gait@000000000000"}]), 2, \
+            "solution of model '2D_gait@000000000000', but the model given is"
+    elif case == "no solutions":
+        bag, code, text = write_bag(tmp_path / "bag", [], extra_topic=True), 2, "no /gait/solution message"
+    elif case == "no bag":
+        bag, code, text = tmp_path / "missing", 2, "no such folder or file"
+    else:
+        names = [n for n in fields["measure_names"] if n != "peak_vgrf_bw"]
+        values = [v for n, v in zip(fields["measure_names"], fields["measure_values"]) if n != "peak_vgrf_bw"]
+        bag, code, text = write_bag(tmp_path / "bag", [{**fields, "measure_names": names, "measure_values": values}]), \
+            1, "peak_vgrf_bw: recomputed"
+    assert treadgait(["bag-validate", str(bag)]) == code
+    captured = capsys.readouterr()
+    assert text in captured.out + captured.err

@@ -1,0 +1,292 @@
+"""The planner node in its own process: cached and uncached speeds, playback, service, bad input,
+and protocol -> planner -> recorder end to end (checked with bag-validate)."""
+from __future__ import annotations
+
+import json
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+import yaml
+from rosbags.rosbag2 import Reader as RosbagsReader
+
+from ros_env import REPO, Probe, node, probe, requires_msgs  # noqa: F401 (probe: fixture)
+from treadgait_ros.cli.bag_validate import bag_typestore
+from treadgait_ros.cli.main import main as treadgait
+from treadgait_ros.models import load_model
+from treadgait_ros.planning import SolutionCache
+from treadgait_ros.problems.gait_prediction import GaitPredictor
+from treadgait_ros.problems.gait_problem import Surface
+from treadgait_ros.problems.gait_settings import load_gait_settings
+from treadgait_ros.recording.reader import BagReader
+
+pytestmark = [pytest.mark.ros, requires_msgs]
+
+INTERVALS = 8
+CACHED = (1.0, 1.3)      # m/s, solved once for the module (1.3 warm-started from 1.0)
+UNCACHED = 1.6          # m/s, warm-started from 1.3 in the test
+LATCHED_DEPTH = 1
+
+
+@pytest.fixture(scope="module")
+def seeded(tmp_path_factory):
+    """A cache folder holding CACHED speeds at INTERVALS mesh intervals (solved with the library)."""
+    folder = tmp_path_factory.mktemp("cache")
+    settings = load_gait_settings().with_overrides(intervals=INTERVALS)
+    model = load_model(settings.model_file)
+    cache, predictor, guess = SolutionCache(folder, settings), GaitPredictor(model, settings), None
+    for speed in CACHED:
+        result = predictor.predict(Surface("treadmill", speed), guess)
+        assert result.measures["converged"]
+        cache.put(speed, result.half, result.measures)
+        guess = result.half
+    return folder, model
+
+
+def params_file(tmp_path, cache_folder, **extra):
+    """A planner params file in tmp_path: the test mesh, the given cache."""
+    path = tmp_path / "planner.yaml"
+    values = {"intervals": INTERVALS, "cache_folder": str(cache_folder), **extra}
+    path.write_text(yaml.safe_dump({"planner": {"ros__parameters": values}}))
+    return path
+
+
+def latched():
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+
+    return QoSProfile(depth=LATCHED_DEPTH, reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+def start_planner(tmp_path, cache_folder, name="planner", **extra):
+    planner = node("planner", tmp_path, "--params-file", str(params_file(tmp_path, cache_folder, **extra)), name=name)
+    planner.wait_for_output("[planner]: planner for 2D_gait@", timeout=30.0)
+    return planner
+
+
+def command(probe, speed: float):
+    """Publish one belt-speed command from the probe (publisher made once per probe)."""
+    from std_msgs.msg import Float64
+
+    if not hasattr(probe, "speed_pub"):
+        probe.speed_pub = probe.node.create_publisher(Float64, "/treadmill/belt_speed_cmd", 10)
+        assert probe.spin_until(lambda: probe.speed_pub.get_subscription_count() > 0)
+    probe.speed_pub.publish(Float64(data=speed))
+
+
+def diagnostics_values(array) -> dict:
+    return {kv.key: kv.value for kv in array.status[0].values}
+
+
+def test_cached_speed_is_served_at_once_and_bad_commands_are_survived(tmp_path, seeded, probe):
+    from sensor_msgs.msg import JointState
+    from geometry_msgs.msg import WrenchStamped
+    from std_msgs.msg import String
+    from trajectory_msgs.msg import JointTrajectory
+
+    folder, model = seeded
+    planner = start_planner(tmp_path, folder)
+    try:
+        joints = probe.subscribe(JointState, "/joint_states")
+        trajectories = probe.subscribe(JointTrajectory, "/gait/trajectory", latched())
+        urdf = probe.subscribe(String, "/robot_description", latched())
+        grf = probe.subscribe(WrenchStamped, "/grf/left")
+        assert probe.spin_until(lambda: joints and urdf and grf)
+        assert urdf[0].data.count("<link ") > len(model.body_names) and grf[0].header.frame_id == "treadmill"
+        for bad, text in ((float("nan"), "belt speed nan m/s"), (-1.0, "belt speed -1.0 m/s"),
+                          (100.0, "belt speed 100.0 m/s")):
+            command(probe, bad)
+            planner.wait_for_output(f"rejected command on /treadmill/belt_speed_cmd: {text} is outside the "
+                                    f"admissible range [0.5, 2.0] m/s")
+        seen = len(joints)
+        probe.spin_for(0.5)
+        assert planner.running() and len(joints) > seen + 10 and trajectories == []   # alive, still playing
+        assert joints[-1].velocity[-1] == 0.0                                      # rest pose, belt still
+        sent = time.monotonic()
+        command(probe, CACHED[0])
+        assert probe.spin_until(lambda: trajectories, timeout=5.0)
+        latency = time.monotonic() - sent
+        assert latency < 0.25, f"cached speed took {latency * 1e3:.0f} ms"
+        trajectory = trajectories[0]
+        assert list(trajectory.joint_names) == list(model.coordinate_names) and len(trajectory.points) > 2 * INTERVALS
+        probe.spin_for(0.3)
+        assert joints[-1].velocity[-1] == pytest.approx(-CACHED[0])                # the belt runs at the gait's speed
+        planner.wait_for_output("playing 1.000 m/s (from the cache)")
+    finally:
+        assert planner.stop() == 0, planner.output()
+    assert "Traceback" not in planner.output()
+
+
+def test_uncached_speed_shows_progress_while_the_last_gait_plays(tmp_path, seeded, probe):
+    from diagnostic_msgs.msg import DiagnosticArray
+    from sensor_msgs.msg import JointState
+    from trajectory_msgs.msg import JointTrajectory
+
+    folder = tmp_path / "cache"
+    shutil.copytree(seeded[0], folder)
+    planner = start_planner(tmp_path, folder)
+    try:
+        joints = probe.subscribe(JointState, "/joint_states")
+        trajectories = probe.subscribe(JointTrajectory, "/gait/trajectory", latched())
+        diagnostics = probe.subscribe(DiagnosticArray, "/diagnostics")
+        command(probe, CACHED[0])
+        assert probe.spin_until(lambda: trajectories)
+        command(probe, UNCACHED)
+        assert probe.spin_until(lambda: diagnostics and diagnostics_values(diagnostics[-1])["state"] == "solving",
+                                timeout=10.0)
+        first = len(joints)
+        started = time.monotonic()
+        iterations = set()
+        while len(trajectories) < 2 and time.monotonic() - started < 240:
+            probe.spin_for(0.5)
+            values = diagnostics_values(diagnostics[-1])
+            if values["state"] == "solving":
+                assert values["solving_speed_mps"] == str(UNCACHED) and values["playing_speed_mps"] == "1.0"
+                assert diagnostics[-1].status[0].message.startswith(f"solving {UNCACHED:.3f} m/s: ")
+                iterations.add(int(values["iteration"]))
+        solving = joints[first:]
+        assert len(trajectories) == 2, planner.output()
+        elapsed = time.monotonic() - started
+        assert len(iterations) >= 3                                   # progress visible, iteration by iteration
+        assert len(solving) > 30 * elapsed * 0.8                      # playback went on at ~50 Hz (30 at least)
+        before = [m for m in solving if m.velocity[-1] == pytest.approx(-CACHED[0])]
+        assert len(before) > 0.5 * len(solving)                       # ... playing the last good gait (1.0 m/s)
+        knee = [m.position[list(m.name).index("knee_angle_r")] for m in before]
+        assert np.ptp(knee) > 0.3                                      # ... moving, not frozen
+        probe.spin_for(0.3)
+        assert joints[-1].velocity[-1] == pytest.approx(-UNCACHED)
+        assert (folder.glob("*/speed_1600.json").__next__()).is_file()
+        assert f"solved {UNCACHED:.3f} m/s: Solve_Succeeded" in planner.output()
+    finally:
+        assert planner.stop() == 0, planner.output()
+
+
+def test_warmup_speed_plays_before_any_command_and_is_not_published_twice(tmp_path, seeded, probe):
+    from trajectory_msgs.msg import JointTrajectory
+
+    planner = start_planner(tmp_path, seeded[0], warmup_speed=CACHED[1])
+    try:
+        trajectories = probe.subscribe(JointTrajectory, "/gait/trajectory", latched())
+        assert probe.spin_until(lambda: trajectories)                 # latched: published at startup
+        planner.wait_for_output("playing 1.300 m/s (from the cache)")  # logged just after publishing
+        command(probe, CACHED[1])
+        probe.spin_for(1.0)
+        assert len(trajectories) == 1                                 # the commanded gait already plays
+    finally:
+        assert planner.stop() == 0, planner.output()
+
+
+SERVICE_CLIENT = """
+import json, sys, rclpy
+from treadgait_msgs.srv import SolveGait
+rclpy.init()
+node = rclpy.create_node("solve_client")
+client = node.create_client(SolveGait, "/gait/solve")
+assert client.wait_for_service(timeout_sec=15.0), "no /gait/solve"
+out = []
+for speed in json.loads(sys.argv[1]):
+    future = client.call_async(SolveGait.Request(belt_speed=speed, use_cache=True))
+    rclpy.spin_until_future_complete(node, future, timeout_sec=30.0)
+    r = future.result()
+    out.append({"success": r.success, "message": r.message, "speed": r.solution.belt_speed,
+                "from_cache": r.solution.from_cache, "n": len(r.solution.time),
+                "measures": dict(zip(r.solution.measure_names, r.solution.measure_values))})
+print(json.dumps(out))
+"""
+
+
+def test_service_answers_from_the_cache_and_rejects_bad_speeds(tmp_path, seeded):
+    planner = start_planner(tmp_path, seeded[0])
+    try:
+        done = subprocess.run([sys.executable, "-c", SERVICE_CLIENT, json.dumps([CACHED[1], float("nan"), 3.0])],
+                              capture_output=True, text=True, timeout=60, cwd=REPO)
+        assert done.returncode == 0, done.stderr
+        cached, nan, fast = json.loads(done.stdout.strip().splitlines()[-1])
+        assert cached["success"] and cached["from_cache"] and cached["speed"] == CACHED[1] and cached["n"] > 0
+        assert cached["message"] == "1.300 m/s: from the cache" and 0.3 < cached["measures"]["step_length_m"] < 1.0
+        assert not nan["success"] and "belt speed nan m/s is outside the admissible range" in nan["message"]
+        assert not fast["success"] and "3.0 m/s is outside" in fast["message"]
+        assert planner.running()
+    finally:
+        assert planner.stop() == 0, planner.output()
+
+
+def test_sigint_during_a_solve_stops_promptly_without_a_cache_entry(tmp_path, probe):
+    folder = tmp_path / "empty_cache"
+    planner = start_planner(tmp_path, folder)
+    command(probe, 1.1)
+    planner.wait_for_output("solving 1.100 m/s: tracking iteration 25", timeout=90.0)
+    sent = time.monotonic()
+    assert planner.stop(signal.SIGINT, timeout=30.0) == 0, planner.output()
+    assert time.monotonic() - sent < 10.0 and "[planner]: stopped" in planner.output()
+    assert not list(folder.glob("*/speed_*.json")) and not list(folder.glob("*/.tmp-*"))
+
+
+@pytest.mark.parametrize(("args", "expected"), [
+    (("-p", "playback_rate:=0.0"), "planner: error: parameter 'playback_rate' must be > 0 Hz, got 0.0"),
+    (("-p", "model_file:=no_such_model.osim"), "planner: error: "),
+    (("-p", "intervals:=8.5"), "planner: error: parameter 'intervals':"),
+    (("-p", "warmup_speed:=5.0"), "planner: error: parameter 'warmup_speed' 5.0 m/s is outside the admissible range"),
+], ids=["rate", "model", "type", "warmup"])
+def test_bad_parameters_exit_2(tmp_path, args, expected):
+    planner = node("planner", tmp_path, *args)
+    assert planner.wait(30.0) == 2
+    assert expected in planner.output() and "Traceback" not in planner.output()
+
+
+RECORDED = {
+    "/treadmill/belt_speed_cmd": "std_msgs/msg/Float64",
+    "/treadmill/protocol_status": "treadgait_msgs/msg/ProtocolStatus",
+    "/gait/solution": "treadgait_msgs/msg/GaitSolution",
+    "/gait/trajectory": "trajectory_msgs/msg/JointTrajectory",
+    "/joint_states": "sensor_msgs/msg/JointState",
+    "/tf": "tf2_msgs/msg/TFMessage",
+    "/tf_static": "tf2_msgs/msg/TFMessage",
+    "/grf/left": "geometry_msgs/msg/WrenchStamped",
+    "/grf/right": "geometry_msgs/msg/WrenchStamped",
+    "/robot_description": "std_msgs/msg/String",
+    "/diagnostics": "diagnostic_msgs/msg/DiagnosticArray",
+}
+
+
+def test_protocol_planner_recorder_end_to_end_and_bag_validate_agrees(tmp_path, seeded, capsys):
+    schedule = tmp_path / "schedule.yaml"
+    schedule.write_text(yaml.safe_dump({"name": "two_speeds", "start_speed": CACHED[0], "stages": [
+        {"speed": CACHED[0], "duration": 2.0}, {"speed": CACHED[1], "duration": 2.0, "ramp": 0.5}]}))
+    bag = tmp_path / "bag"
+    recorder = node("recorder", tmp_path, "--params-file", str(REPO / "config" / "recorder.yaml"),
+                    "-p", f"output:={bag}", "-p", "flush_period:=0.2")
+    planner = start_planner(tmp_path, seeded[0])
+    protocol = node("protocol", tmp_path, "-p", f"schedule_file:={schedule}", "-p", "exit_on_finish:=true",
+                    "-p", "start_delay:=3.0")
+    try:
+        assert protocol.wait(30.0) == 0, protocol.output()
+        time.sleep(1.0)
+    finally:
+        assert planner.stop() == 0, planner.output()
+        assert recorder.stop() == 0, recorder.output()
+    with RosbagsReader(bag) as reader:
+        assert {c.topic: c.msgtype for c in reader.connections} == RECORDED
+        counts = {c.topic: c.msgcount for c in reader.connections}
+    assert counts["/gait/solution"] == 2 and counts["/robot_description"] == 1 and counts["/tf_static"] == 1
+    assert counts["/joint_states"] > 50 * 4 * 0.8 and counts["/tf"] == pytest.approx(counts["/joint_states"], abs=5)
+    # Foxglove's 3D panel: every URDF link is placed by /tf or /tf_static (root: the treadmill frame)
+    reader = BagReader(bag)
+    messages = reader.read_all()
+    store = bag_typestore(reader)
+    decoded = [(m.topic, store.deserialize_cdr(m.data, m.type_name)) for m in messages
+               if m.topic in ("/tf", "/tf_static", "/robot_description")]
+    urdf = next(msg.data for topic, msg in decoded if topic == "/robot_description")
+    placed = {t.child_frame_id for topic, msg in decoded if topic != "/robot_description" for t in msg.transforms}
+    assert set(re.findall(r'<link name="([^"]+)"', urdf)) == placed | {"treadmill"}
+    assert treadgait(["bag-validate", str(bag), "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["agrees"] and [r["belt_speed_mps"] for r in report["results"]] == list(CACHED)
+    assert all(r["from_cache"] for r in report["results"])
+    rows = {row["name"]: row for row in report["results"][0]["rows"]}
+    assert rows["step_length_m"]["published"] == pytest.approx(rows["step_length_m"]["recomputed"], abs=1e-6)

@@ -1,0 +1,223 @@
+"""Planning library without ROS: solution cache (keys, atomic writes), solver worker, playback."""
+from __future__ import annotations
+
+import json
+import threading
+import time
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from treadgait_ros.models import ModelEdits, load_model
+from treadgait_ros.planning import (GaitPlayback, SolutionCache, SolveWorker, cache_key, model_id, plan_from_entry,
+                                    plan_from_result, solution_fields, speed_key)
+from treadgait_ros.planning.cache import CacheEntry
+from treadgait_ros.problems.gait_prediction import GaitPredictor
+from treadgait_ros.problems.gait_problem import Surface
+from treadgait_ros.problems.gait_settings import load_gait_settings
+from treadgait_ros.problems.naming import value_path
+from treadgait_ros.visualization import rest_configuration
+
+SPEED = 1.0
+INTERVALS = 8
+
+
+@pytest.fixture(scope="module")
+def solved():
+    """(settings, model, GaitResult at SPEED m/s): one small solve for the module."""
+    settings = load_gait_settings().with_overrides(intervals=INTERVALS)
+    model = load_model(settings.model_file)
+    result = GaitPredictor(model, settings).predict(Surface("treadmill", SPEED))
+    assert result.measures["converged"]
+    return settings, model, result
+
+
+def test_key_changes_with_settings_edits_and_model_content_not_with_speed_limits(tmp_path):
+    settings = load_gait_settings().with_overrides(intervals=INTERVALS)
+    base = cache_key(settings)
+    assert cache_key(settings.with_overrides(speed_limits=(0.2, 3.0))) == base
+    assert cache_key(settings.with_overrides(intervals=INTERVALS + 1)) != base
+    assert cache_key(settings.with_overrides(tolerance=1e-5)) != base
+    assert cache_key(settings, ModelEdits(mass_scale=1.1)) != base
+    assert cache_key(settings, ModelEdits()) == base
+    copy = tmp_path / "2D_gait.osim"
+    copy.write_bytes(settings.model_file.read_bytes())
+    assert cache_key(settings.with_overrides(model_file=copy)) == base          # same content, other path
+    copy.write_bytes(settings.model_file.read_bytes().replace(b"</OpenSimDocument>", b"</OpenSimDocument>\n"))
+    assert cache_key(settings.with_overrides(model_file=copy)) != base
+    name = model_id(settings.model_file)
+    assert name.startswith("2D_gait@") and model_id(settings.model_file, ModelEdits()) == name
+    assert model_id(settings.model_file, ModelEdits(mass_scale=1.1)).startswith(name + "+edits@")
+    assert model_id(copy) != name
+
+
+def test_speeds_round_to_one_mm_per_s():
+    assert speed_key(1.2) == speed_key(1.2004) == 1200 and speed_key(1.2006) == 1201
+
+
+def test_put_get_nearest_and_unreadable_entries(tmp_path, solved):
+    settings, _, result = solved
+    cache = SolutionCache(tmp_path, settings)
+    assert cache.get(SPEED) is None and cache.nearest(SPEED) is None and cache.speeds() == []
+    cache.put(SPEED, result.half, result.measures)
+    cache.put(1.6, result.half, result.measures)
+    entry = cache.get(SPEED + 0.0004)
+    assert entry.speed == SPEED and entry.measures == json.loads(json.dumps(result.measures))
+    assert np.array_equal(entry.half.time, result.half.time)
+    assert entry.half.multipliers["lam_g"].shape == result.half.multipliers["lam_g"].shape  # for warm starts
+    assert cache.speeds() == [1.0, 1.6]
+    assert cache.nearest(1.25).speed == 1.0 and cache.nearest(1.4).speed == 1.6
+    cache.path(1.6).write_text('{"key": "')                                      # a torn file
+    assert cache.get(1.6) is None and cache.nearest(1.5).speed == 1.0
+    other = SolutionCache(tmp_path, settings.with_overrides(intervals=INTERVALS + 2))
+    assert other.folder != cache.folder and other.get(SPEED) is None
+
+
+def test_write_killed_midway_keeps_the_old_entry_and_no_temp_file(tmp_path, solved, monkeypatch):
+    settings, _, result = solved
+    cache = SolutionCache(tmp_path, settings)
+    cache.put(SPEED, result.half, result.measures)
+    before = cache.path(SPEED).read_bytes()
+
+    def killed(*_):
+        raise KeyboardInterrupt  # the process dies between writing the temp file and the rename
+
+    monkeypatch.setattr("treadgait_ros.planning.cache.os.replace", killed)
+    with pytest.raises(KeyboardInterrupt):
+        cache.put(SPEED, result.half, {**result.measures, "objective": -1.0})
+    assert cache.path(SPEED).read_bytes() == before
+    assert sorted(p.name for p in cache.folder.iterdir()) == ["speed_1000.json"]
+
+
+def test_cached_plan_matches_the_solve(solved):
+    settings, model, result = solved
+    plan = plan_from_entry(model, settings, CacheEntry(SPEED, result.half, result.measures))
+    fresh = plan_from_result(result)
+    assert plan.from_cache and not fresh.from_cache
+    np.testing.assert_allclose(plan.outputs["grf_r"], fresh.outputs["grf_r"], atol=1e-9)
+    fields = solution_fields(model, plan, "id")
+    n, nq = plan.stride.time.size, model.nq
+    assert len(fields["positions"]) == n * nq and fields["grf_left"].shape == (n, 3)
+    j = model.coordinate_names.index("knee_angle_r")
+    np.testing.assert_array_equal(np.asarray(fields["positions"]).reshape(n, nq)[:, j],
+                                  plan.stride[value_path(model, "knee_angle_r")])
+    np.testing.assert_allclose(fields["grf_left"][:, 2], plan.outputs["grf_l"][:, 1])  # OpenSim y up = ROS z
+    values = dict(zip(fields["measure_names"], fields["measure_values"]))
+    assert values["step_length_m"] == result.measures["step_length_m"] and "status" not in values
+
+
+def test_playback_loops_swaps_at_the_same_fraction_and_moves_the_belt(solved):
+    settings, model, result = solved
+    plan = plan_from_result(result)
+    playback = GaitPlayback(model)
+    rest = playback.sample(0.0)
+    assert rest.speed is None and np.array_equal(rest.q, rest_configuration(model))
+    playback.swap(plan, 10.0)
+    period = plan.stride.time[-1] - plan.stride.time[0]
+    a, b = playback.sample(10.0 + 0.3 * period), playback.sample(10.0 + 1.3 * period)
+    np.testing.assert_allclose(a.q, b.q, atol=1e-9)                      # periodic, forward drift removed
+    assert a.phase_s == pytest.approx(0.3 * period)
+    knee = model.coordinate_names.index("knee_angle_r")
+    stride_t = plan.stride.time - plan.stride.time[0]
+    assert a.q[knee] == pytest.approx(np.interp(a.phase_s, stride_t, plan.stride[value_path(model, "knee_angle_r")]))
+    assert b.belt_x == pytest.approx(-SPEED * (1.3 * period), rel=1e-9)  # belt moves backwards at the speed
+    vz = a.wrench["left"][0][2] + a.wrench["right"][0][2]
+    assert vz > 0.5 * model.total_mass * 9.81                           # some foot carries the body
+    faster = replace(plan, speed=1.5, stride=plan.stride.interpolate(plan.stride.time))
+    playback.swap(faster, 10.0 + 1.3 * period)
+    assert playback.speed == 1.5 and playback.sample(10.0 + 1.3 * period).phase_s == pytest.approx(0.3 * period)
+
+
+class FakePredictor:
+    """Stands in for GaitPredictor: blocks each prediction until released, records what was asked."""
+
+    def __init__(self, result):
+        self.result, self.asked, self.release = result, [], threading.Event()
+
+    def track(self, surface, progress=None):
+        self.asked.append(("tracking", surface.speed))
+        return self.result.tracking or self.result.half
+
+    def predict(self, surface, guess=None, progress=None):
+        self.asked.append((surface.speed, guess is not None))
+        while not self.release.wait(0.01):
+            if progress and progress("predictive", type("Info", (), {"iteration": 1, "objective": 1.0,
+                                                                       "infeasibility": 0.1})()):
+                break
+        return replace(self.result, surface=surface)
+
+
+def test_worker_coalesces_commands_warm_starts_caches_and_stops(tmp_path, solved):
+    settings, _, result = solved
+    cache = SolutionCache(tmp_path, settings)
+    fake = FakePredictor(result)
+    plans, failures = [], []
+    worker = SolveWorker(fake, cache, plans.append, lambda s, m: failures.append((s, m)))
+    worker.start()
+    try:
+        worker.request(1.1)
+        assert wait_for(lambda: worker.progress.state == "solving")
+        for speed in (1.2, 1.3, 1.4):                     # arrive while 1.1 solves
+            worker.request(speed, settle=0.2)
+        worker.request(0.9, keep=True)                    # a service call is never coalesced away
+        fake.release.set()
+        assert wait_for(lambda: len(plans) == 3)
+        assert fake.asked == [("tracking", 1.1), (1.1, True), (0.9, True), (1.4, True)]  # tracking only when uncached
+        assert [p.speed for p in plans] == [1.1, 0.9, 1.4] and cache.speeds() == [0.9, 1.1, 1.4]
+        assert failures == [] and wait_for(lambda: worker.progress.state == "idle")
+        fake.release.clear()
+        worker.request(1.7)
+        assert wait_for(lambda: worker.progress.state == "solving")
+    finally:
+        started = time.monotonic()
+        assert worker.stop(5.0)
+    assert time.monotonic() - started < 1.0 and 1.7 not in cache   # the stopped solve is not cached
+
+
+def test_worker_reports_failures_and_keeps_going(tmp_path, solved):
+    settings, _, result = solved
+    fake = FakePredictor(replace(result, half=replace(result.half, success=False, status="Maximum_Iterations")))
+    fake.release.set()
+    failures = []
+    worker = SolveWorker(fake, SolutionCache(tmp_path, settings), lambda p: None,
+                         lambda s, m: failures.append((s, m)))
+    worker.start()
+    try:
+        worker.request(1.2)
+        assert wait_for(lambda: len(failures) == 1)
+        assert "did not converge" in failures[0][1]
+        worker.request(1.3)
+        assert wait_for(lambda: len(failures) == 2)
+    finally:
+        assert worker.stop(5.0)
+
+
+def test_worker_plays_a_gait_it_cannot_cache(tmp_path, solved, monkeypatch):
+    settings, _, result = solved
+    cache = SolutionCache(tmp_path, settings)
+
+    def full(*_):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(cache, "put", full)
+    fake = FakePredictor(result)
+    fake.release.set()
+    plans, failures = [], []
+    worker = SolveWorker(fake, cache, plans.append, lambda s, m: failures.append((s, m)))
+    worker.start()
+    try:
+        worker.request(1.2)
+        assert wait_for(lambda: failures)
+        assert [p.speed for p in plans] == [1.2] and "solved, but not cached" in failures[0][1]
+    finally:
+        assert worker.stop(5.0)
+
+
+def wait_for(predicate, timeout: float = 10.0) -> bool:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if predicate():
+            return True
+        time.sleep(0.01)
+    return bool(predicate())

@@ -1,0 +1,47 @@
+"""Start, spin and stop a node the same way in every console script.
+
+create() turns a bad parameter or model (TreadgaitError) into one line on stderr and exit
+code 2; spin_while() and the planner's executor stop quietly on Ctrl-C, SIGTERM (rclpy's
+handler) or a context that shut down while spinning.
+"""
+from __future__ import annotations
+
+import sys
+from typing import Callable
+
+import rclpy
+from rclpy._rclpy_pybind11 import RCLError
+from rclpy.executors import ExternalShutdownException
+
+from treadgait_ros.errors import TreadgaitError
+from treadgait_ros.nodes import use_loopback_defaults
+
+# What ends a spin without being an error.
+SHUTDOWN = (KeyboardInterrupt, ExternalShutdownException, RCLError)
+
+
+def create(name: str, factory: Callable, args=None):
+    """rclpy.init(args) and factory(); None (after printing why) when the node cannot start."""
+    use_loopback_defaults()
+    rclpy.init(args=args)
+    try:
+        return factory()
+    except TreadgaitError as err:
+        print(f"{name}: error: {err}", file=sys.stderr)
+        rclpy.try_shutdown()
+        return None
+
+
+def spin_while(node, keep_going: Callable[[], bool], timeout_sec: float = 0.1) -> None:
+    """Spin node until keep_going() is false or the process is asked to stop."""
+    try:
+        while rclpy.ok() and keep_going():
+            rclpy.spin_once(node, timeout_sec=timeout_sec)
+    except SHUTDOWN:
+        pass
+
+
+def close(node) -> None:
+    """Destroy node and shut rclpy down (idempotent)."""
+    node.destroy_node()
+    rclpy.try_shutdown()
