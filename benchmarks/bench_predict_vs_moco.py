@@ -7,15 +7,15 @@
 Overground for both (Moco's treadmill variant does not track, see benchmarks/README.md).
 1. our tracking solution at `speed` (the guess of both predictions);
 2. ours, cold: build the predictive problem and its solver, solve from the tracking guess;
-3. ours, warm: the same built problem at `warm_speed` from the cold solution and its multipliers
-   (what GaitPredictor.predict does with a guess of the same layout: IPOPT warm start), and
-   ours, re-solve: the same from the cold solution's primal values only (IPOPT's own start);
+3. ours, warm: the same built problem (solver already built) at `warm_speed` from the cold
+   solution, as GaitPredictor.predict warm-starts across speeds (its values; multipliers are
+   reused only at the same speed);
 4. Moco (benchmarks/moco_predict.py in .venv-opensim, one thread like ours): the same model,
    scheme, mesh, bounds, periodicity pairs, tolerances and guess; its IPOPT log goes to
    WORK/moco.log. --moco-result reads a RESULT.json of an earlier run of the same request
    (WORK/moco_request.json), --ours-report our side from an earlier --out report.
 Prints wall times (s), iterations, objectives, durations (s), the Moco/ours ratio, the
-warm/cold and re-solve/cold ratios, the joint-angle RMSE between the two 1.2 m/s solutions
+warm/cold ratio, the joint-angle RMSE between the two 1.2 m/s solutions
 (deg, on normalized time) and the machine; --out writes the same as JSON.
 """
 from __future__ import annotations
@@ -29,7 +29,6 @@ import subprocess
 import sys
 import tempfile
 import time
-from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -137,9 +136,8 @@ def joint_rmse_deg(model, a, b: dict) -> dict:
 
 def table(report: dict) -> str:
     """The report as a text table."""
-    rows = [("", "ours cold", "ours warm", "ours re-solve", "Moco")]
-    runs = [report["ours_cold"], report["ours_warm"], report["ours_resolve"],
-            report.get("moco") or {}]
+    rows = [("", "ours cold", "ours warm", "Moco")]
+    runs = [report["ours_cold"], report["ours_warm"], report.get("moco") or {}]
     for key, fmt in (("speed_mps", "{:.2f}"), ("total_wall_time_s", "{:.1f}"),
                      ("problem_build_s", "{:.1f}"), ("solver_build_s", "{:.1f}"),
                      ("setup_time_s", "{:.1f}"), ("ipopt_time_s", "{:.1f}"), ("iterations", "{}"),
@@ -147,8 +145,7 @@ def table(report: dict) -> str:
         rows.append((key, *(fmt.format(r[key]) if key in r else "-" for r in runs)))
     width = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
     lines = ["  ".join(c.ljust(w) for c, w in zip(r, width)) for r in rows]
-    lines.append(f"wall time, warm/cold: {report['warm_over_cold']:.3f}, "
-                 f"re-solve/cold: {report['resolve_over_cold']:.3f}")
+    lines.append(f"wall time, warm/cold: {report['warm_over_cold']:.3f}")
     if "moco_over_ours" in report:
         lines.append(f"Moco/ours wall time: {report['moco_over_ours']:.1f} (iterations "
                      f"{report['moco']['iterations']} vs {report['ours_cold']['iterations']})")
@@ -163,7 +160,7 @@ def table(report: dict) -> str:
 
 
 def run_ours(predictor: GaitPredictor, args, work: Path) -> dict:
-    """Tracking, cold, warm and re-solve (see the module docstring): the report's part on us."""
+    """Tracking, cold and warm (see the module docstring): the report's part on us."""
     surface = Surface("overground", args.speed)
     start = time.perf_counter()
     tracking = predictor.track(surface, lambda info: progress("tracking", info))
@@ -174,10 +171,8 @@ def run_ours(predictor: GaitPredictor, args, work: Path) -> dict:
     report["ours_cold"]["solution"] = str(write_solution(cold, work / "ours_cold.json"))
     warm_surface = Surface("overground", args.warm_speed)
     report["ours_warm"], _ = ours(predictor, warm_surface, cold)
-    report["ours_resolve"], _ = ours(predictor, warm_surface, replace(cold, multipliers={}))
-    for key in ("warm", "resolve"):
-        report[f"{key}_over_cold"] = (report[f"ours_{key}"]["total_wall_time_s"]
-                                      / report["ours_cold"]["total_wall_time_s"])
+    report["warm_over_cold"] = (report["ours_warm"]["total_wall_time_s"]
+                                / report["ours_cold"]["total_wall_time_s"])
     return report
 
 

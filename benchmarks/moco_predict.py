@@ -41,6 +41,7 @@ def moco_names(ours, theirs) -> dict[str, str]:
 
 
 def _bounds(pair) -> list:
+    """A request's [lo, hi] or null as Moco bounds ([] = unset)."""
     return [] if pair is None else [float(v) for v in pair]
 
 

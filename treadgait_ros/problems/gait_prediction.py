@@ -58,11 +58,19 @@ def half_cycle(solution: Solution) -> Solution:
 
 
 def to_surface(guess: Solution, model, structure: GaitStructure, surface: Surface) -> Solution:
-    """A guess moved into the frame of `surface` (from the belt velocity it was solved at)."""
+    """A guess moved into the frame of `surface` (from the belt velocity it was solved at).
+
+    Its multipliers are kept only when it was solved at this very speed (a change of frame
+    leaves an optimum optimal, so IPOPT may restart from its primal-dual point); at another
+    speed they would hold IPOPT near the old point (seen: 1500 iterations from 1.2 to 1.3 m/s
+    with them, 49 without), so only its values guess."""
     guess = half_cycle(guess)
     old = float(guess.meta.get("belt_velocity_mps", 0.0))
     shift = surface.belt_velocity - old
-    return change_frame(guess, model, structure, shift) if shift else guess
+    moved = change_frame(guess, model, structure, shift) if shift else guess.interpolate(guess.time)
+    if guess.meta.get("speed_mps") != surface.speed:
+        moved.multipliers = {}
+    return moved
 
 
 def stride_outputs(model, structure: GaitStructure, stride: Solution, belt_velocity: float) -> dict:
