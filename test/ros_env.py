@@ -25,6 +25,20 @@ MSGS_PREFIX = REPO / "install" / "treadgait_msgs"
 MSGS_SITE = MSGS_PREFIX / SITE
 INTERFACE_PREFIXES = [REPO / "install" / name for name in ("treadgait_msgs", "tf2_msgs")]
 DOMAIN_ID = 110 + os.getpid() % 100   # one per test run, in 110..209
+# Every topic of the node suite (issue 5) and its type: what a full bag holds.
+TOPIC_TYPES = {
+    "/treadmill/belt_speed_cmd": "std_msgs/msg/Float64",
+    "/treadmill/protocol_status": "treadgait_msgs/msg/ProtocolStatus",
+    "/gait/solution": "treadgait_msgs/msg/GaitSolution",
+    "/gait/trajectory": "trajectory_msgs/msg/JointTrajectory",
+    "/joint_states": "sensor_msgs/msg/JointState",
+    "/tf": "tf2_msgs/msg/TFMessage",
+    "/tf_static": "tf2_msgs/msg/TFMessage",
+    "/grf/left": "geometry_msgs/msg/WrenchStamped",
+    "/grf/right": "geometry_msgs/msg/WrenchStamped",
+    "/robot_description": "std_msgs/msg/String",
+    "/diagnostics": "diagnostic_msgs/msg/DiagnosticArray",
+}
 
 
 def _prepend(name: str, value: Path) -> None:

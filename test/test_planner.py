@@ -15,7 +15,7 @@ import pytest
 import yaml
 from rosbags.rosbag2 import Reader as RosbagsReader
 
-from ros_env import REPO, Probe, node, probe, requires_msgs  # noqa: F401 (probe: fixture)
+from ros_env import REPO, TOPIC_TYPES, node, probe, requires_msgs  # noqa: F401 (probe: fixture)
 from treadgait_ros.cli.bag_validate import bag_typestore
 from treadgait_ros.cli.main import main as treadgait
 from treadgait_ros.models import load_model
@@ -239,19 +239,6 @@ def test_bad_parameters_exit_2(tmp_path, args, expected):
     assert expected in planner.output() and "Traceback" not in planner.output()
 
 
-RECORDED = {
-    "/treadmill/belt_speed_cmd": "std_msgs/msg/Float64",
-    "/treadmill/protocol_status": "treadgait_msgs/msg/ProtocolStatus",
-    "/gait/solution": "treadgait_msgs/msg/GaitSolution",
-    "/gait/trajectory": "trajectory_msgs/msg/JointTrajectory",
-    "/joint_states": "sensor_msgs/msg/JointState",
-    "/tf": "tf2_msgs/msg/TFMessage",
-    "/tf_static": "tf2_msgs/msg/TFMessage",
-    "/grf/left": "geometry_msgs/msg/WrenchStamped",
-    "/grf/right": "geometry_msgs/msg/WrenchStamped",
-    "/robot_description": "std_msgs/msg/String",
-    "/diagnostics": "diagnostic_msgs/msg/DiagnosticArray",
-}
 
 
 def test_protocol_planner_recorder_end_to_end_and_bag_validate_agrees(tmp_path, seeded, capsys):
@@ -271,7 +258,7 @@ def test_protocol_planner_recorder_end_to_end_and_bag_validate_agrees(tmp_path, 
         assert planner.stop() == 0, planner.output()
         assert recorder.stop() == 0, recorder.output()
     with RosbagsReader(bag) as reader:
-        assert {c.topic: c.msgtype for c in reader.connections} == RECORDED
+        assert {c.topic: c.msgtype for c in reader.connections} == TOPIC_TYPES
         counts = {c.topic: c.msgcount for c in reader.connections}
     assert counts["/gait/solution"] == 2 and counts["/robot_description"] == 1 and counts["/tf_static"] == 1
     assert counts["/joint_states"] > 50 * 4 * 0.8 and counts["/tf"] == pytest.approx(counts["/joint_states"], abs=5)

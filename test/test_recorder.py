@@ -14,7 +14,7 @@ from rosbags.interfaces import Nodetype
 from rosbags.rosbag2 import Reader as RosbagsReader
 from rosbags.typesys import Stores, get_typestore
 
-from ros_env import MSGS_PREFIX, VENV_BIN, NodeProcess, node, requires_msgs, wait_until
+from ros_env import MSGS_PREFIX, TOPIC_TYPES, VENV_BIN, NodeProcess, node, requires_msgs, wait_until
 from treadgait_ros.errors import InputError
 from treadgait_ros.recording.qos import qos_dict
 from treadgait_ros.recording.reader import BagReader
@@ -287,24 +287,10 @@ def test_a_really_full_disk_is_a_clear_error_and_the_flushed_data_stays_readable
     assert len(kept) > 20 and reader.truncated   # no summary could be written: read up to the last chunk
 
 
-PLANNER_TYPES = {   # what the planner and protocol publish (issue 5), by topic
-    "/gait/solution": "treadgait_msgs/msg/GaitSolution",
-    "/gait/trajectory": "trajectory_msgs/msg/JointTrajectory",
-    "/joint_states": "sensor_msgs/msg/JointState",
-    "/tf": "tf2_msgs/msg/TFMessage",
-    "/tf_static": "tf2_msgs/msg/TFMessage",
-    "/grf/left": "geometry_msgs/msg/WrenchStamped",
-    "/robot_description": "std_msgs/msg/String",
-    "/diagnostics": "diagnostic_msgs/msg/DiagnosticArray",
-    "/treadmill/belt_speed_cmd": "std_msgs/msg/Float64",
-    "/treadmill/protocol_status": "treadgait_msgs/msg/ProtocolStatus",
-}
-
-
 @requires_msgs
 def test_every_type_of_the_graph_is_stored_by_name_and_decodes_with_mcap_ros2(tmp_path):
     defs = definitions()
-    for type_name in PLANNER_TYPES.values():
+    for type_name in TOPIC_TYPES.values():
         defs.get(type_name)
     store = defs.typestore
 
@@ -324,12 +310,12 @@ def test_every_type_of_the_graph_is_stored_by_name_and_decodes_with_mcap_ros2(tm
         return store.types[type_name](**fields)
 
     with BagWriter(tmp_path / "bag", definitions=defs) as writer:
-        for topic, type_name in PLANNER_TYPES.items():
+        for topic, type_name in TOPIC_TYPES.items():
             writer.add_topic(topic, type_name)
             writer.write(topic, store.serialize_cdr(default(type_name), type_name), T0)
     decoded = {topic: schema for topic, schema, _ in mcap_decoded(tmp_path / "bag")}
-    assert decoded == PLANNER_TYPES
+    assert decoded == TOPIC_TYPES
     with RosbagsReader(tmp_path / "bag") as reader:
-        assert {c.topic: c.msgtype for c in reader.connections} == PLANNER_TYPES
+        assert {c.topic: c.msgtype for c in reader.connections} == TOPIC_TYPES
         hashes = {c.msgtype: c.digest for c in reader.connections}
     assert hashes["tf2_msgs/msg/TFMessage"] == TYPESTORE.hash_rihs01("tf2_msgs/msg/TFMessage")
