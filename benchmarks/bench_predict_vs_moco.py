@@ -90,7 +90,7 @@ def run_moco(request: dict, work: Path) -> dict:
     with open(work / "moco.log", "w") as log:
         proc = subprocess.run([str(opensim_python()), str(MOCO_SCRIPT), str(request_path),
                                str(result_path)], env=clean_env(), stdout=log,
-                              stderr=subprocess.STDOUT)
+                              stderr=subprocess.STDOUT, cwd=work)  # Moco's stop file and log go there
     if not result_path.exists():
         raise RuntimeError(f"Moco run failed (exit {proc.returncode}), see {work / 'moco.log'}")
     return json.loads(result_path.read_text())
