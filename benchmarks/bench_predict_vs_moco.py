@@ -88,8 +88,8 @@ def run_moco(request: dict, work: Path) -> dict:
     request_path, result_path = work / "moco_request.json", work / "moco_result.json"
     request_path.write_text(json.dumps(request, indent=1))
     with open(work / "moco.log", "w") as log:
-        proc = subprocess.run([str(opensim_python()), str(MOCO_SCRIPT), str(request_path),
-                               str(result_path)], env=clean_env(), stdout=log,
+        proc = subprocess.run([str(opensim_python()), str(MOCO_SCRIPT), str(request_path.resolve()),
+                               str(result_path.resolve())], env=clean_env(), stdout=log,
                               stderr=subprocess.STDOUT, cwd=work)  # Moco's stop file and log go there
     if not result_path.exists():
         raise RuntimeError(f"Moco run failed (exit {proc.returncode}), see {work / 'moco.log'}")
