@@ -33,7 +33,7 @@ from treadgait_ros.collocation import (
 from treadgait_ros.errors import InputError
 from treadgait_ros.io.sto import StoTable
 from treadgait_ros.problems.gait_settings import GaitSettings
-from treadgait_ros.problems.gait_structure import SIDES, GaitStructure, gait_structure
+from treadgait_ros.problems.gait_structure import GaitStructure, gait_structure
 from treadgait_ros.problems.naming import activation_path, control_path, speed_path, value_path
 
 
@@ -65,14 +65,13 @@ SPEED = "walking_speed"  # the NLP parameter: speed relative to the surface, m/s
 
 @dataclass
 class GaitProblem:
-    """A built gait problem for one kind of surface: declaration, transcription, outputs."""
+    """A built gait problem for one kind of surface: declaration and transcription."""
 
     kind: str
     surface_kind: str
     ocp: OptimalControlProblem
     transcription: Transcription
     structure: GaitStructure
-    outputs: dict  # name -> SX path expression sampled into results
 
     def solve(self, surface: Surface, guess: Solution | None, options: SolverOptions,
               progress=None) -> Solution:
@@ -84,10 +83,6 @@ class GaitProblem:
         sol.meta.update({"kind": self.kind, "surface": surface.kind, "speed_mps": surface.speed,
                          "belt_velocity_mps": surface.belt_velocity})
         return sol
-
-    def sample(self, solution: Solution) -> dict[str, np.ndarray]:
-        """Every output expression at every point of a solution of this problem."""
-        return {name: self.transcription.sample(solution, expr) for name, expr in self.outputs.items()}
 
 
 def _coordinate_bounds(model, settings: GaitSettings) -> list[tuple[float, float]]:
@@ -134,15 +129,7 @@ def _build(model, settings: GaitSettings, surface_kind: str, kind: str) -> tuple
     ocp.add_implicit_dynamics(residual / scale)
     _periodicity(model, ocp, structure)
 
-    force, point = model.contact_forces(q, qd, belt_velocity)
-    outputs = {}
-    for side in SIDES:
-        idx = list(structure.foot_contacts[side])
-        outputs[f"grf_{side}"] = ca.sum2(force[:, idx])
-        outputs[f"heel_{side}"] = model.contact_sphere_centres(q)[:, structure.heel_contacts[side]]
-    outputs["com"] = model.com_position(q)
-    outputs["com_velocity"] = model.com_velocity(q, qd)
-    return ocp, structure, outputs, (q, qd, a, e, u, speed)
+    return ocp, structure, (q, qd, a, e, u, speed)
 
 
 def _periodicity(model, ocp: OptimalControlProblem, s: GaitStructure) -> None:
@@ -161,15 +148,15 @@ def _periodicity(model, ocp: OptimalControlProblem, s: GaitStructure) -> None:
     ocp.add_periodicity(pairs, name="bilateral periodicity")
 
 
-def _problem(settings, surface_kind, kind, ocp, structure, outputs) -> GaitProblem:
+def _problem(settings, surface_kind, kind, ocp, structure) -> GaitProblem:
     method = Method(settings.scheme, settings.intervals)
-    return GaitProblem(kind, surface_kind, ocp, Transcription(ocp, method), structure, outputs)
+    return GaitProblem(kind, surface_kind, ocp, Transcription(ocp, method), structure)
 
 
 def tracking_problem(model, settings: GaitSettings, surface_kind: str, reference: StoTable) -> GaitProblem:
     """Track reference coordinates (forward translation zeroed on a treadmill) over the
     reference's duration, plus squared activations and lumbar control."""
-    ocp, structure, outputs, (q, qd, a, e, u, _) = _build(model, settings, surface_kind, "tracking")
+    ocp, structure, (q, qd, a, e, u, _) = _build(model, settings, surface_kind, "tracking")
     duration = float(reference.time[-1] - reference.time[0])
     ocp.set_final_time(duration)
     time = reference.time - reference.time[0]
@@ -190,13 +177,13 @@ def tracking_problem(model, settings: GaitSettings, surface_kind: str, reference
     ocp.add_integral_cost(settings.coordinate_weight * ca.sumsqr(ca.vertcat(*errors)), "tracking")
     ocp.add_integral_cost(settings.activation_weight * ca.sumsqr(a), "activations")
     ocp.add_integral_cost(settings.lumbar_weight * ca.sumsqr(u), "lumbar")
-    return _problem(settings, surface_kind, "tracking", ocp, structure, outputs)
+    return _problem(settings, surface_kind, "tracking", ocp, structure)
 
 
 def predictive_problem(model, settings: GaitSettings, surface_kind: str) -> GaitProblem:
     """Least integral of sum |controls|^p per distance walked on the surface, at the
     surface's speed; free half-cycle duration."""
-    ocp, structure, outputs, (q, qd, a, e, u, speed) = _build(model, settings, surface_kind, "predictive")
+    ocp, structure, (q, qd, a, e, u, speed) = _build(model, settings, surface_kind, "predictive")
     lo, hi = settings.step_time_bounds
     ocp.set_final_time(lower=lo, upper=hi, guess=0.5 * (lo + hi))
     com_x = model.com_position(q)[0]
@@ -210,4 +197,4 @@ def predictive_problem(model, settings: GaitSettings, surface_kind: str) -> Gait
     p = settings.effort_exponent
     effort = ocp.integral(ca.sum1(ca.fabs(e) ** p) + ca.sum1(ca.fabs(u) ** p), "effort")
     ocp.add_cost(effort / distance, "effort per distance")
-    return _problem(settings, surface_kind, "predictive", ocp, structure, outputs)
+    return _problem(settings, surface_kind, "predictive", ocp, structure)
