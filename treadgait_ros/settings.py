@@ -5,6 +5,7 @@ lives in one place.
 """
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 import yaml
@@ -16,16 +17,18 @@ DATA_DIR = PACKAGE_DIR / "data"
 
 
 def config_dir() -> Path:
-    """config/ of the source tree, else the installed share/treadgait_ros/config."""
-    source = PACKAGE_DIR.parent / "config"
-    if source.is_dir():
-        return source
-    import sys
-
-    installed = Path(sys.prefix) / "share" / "treadgait_ros" / "config"
-    if installed.is_dir():
-        return installed
-    raise InputError(f"no config folder found at {source} or {installed}")
+    """The package's config/ folder: the source tree's, else the share/treadgait_ros/config of
+    an install (a colcon install prefix, which holds lib/pythonX.Y/site-packages/treadgait_ros,
+    or a Python environment's prefix)."""
+    source = PACKAGE_DIR.parent
+    candidates = [source / "config"] if (source / "package.xml").is_file() else []
+    share = Path("share") / "treadgait_ros" / "config"
+    prefixes = ([PACKAGE_DIR.parents[3]] if len(PACKAGE_DIR.parents) > 3 else []) + [Path(sys.prefix)]
+    candidates += [prefix / share for prefix in prefixes]
+    for path in candidates:
+        if path.is_dir():
+            return path
+    raise InputError("no config folder found at " + ", ".join(str(p) for p in candidates))
 
 
 def load_parameters(path, node: str) -> dict:

@@ -9,23 +9,11 @@ import os
 from pathlib import Path
 
 from treadgait_ros.errors import InputError
+from treadgait_ros.settings import config_dir
 
 BELT_SPEED_TOPIC = "/treadmill/belt_speed_cmd"        # std_msgs/Float64, m/s, + = belt moving posteriorly
 PROTOCOL_STATUS_TOPIC = "/treadmill/protocol_status"  # treadgait_msgs/ProtocolStatus
 PROTOCOL_SERVICE_PREFIX = "/treadmill/protocol/"      # + start | pause | resume | stop (std_srvs/Trigger)
-
-
-def config_dir() -> Path:
-    """The package's config/ folder: the source tree's, else share/treadgait_ros/config of an install."""
-    source = Path(__file__).resolve().parents[2]
-    if (source / "package.xml").is_file() and (source / "config").is_dir():
-        return source / "config"
-    from ament_index_python.packages import PackageNotFoundError, get_package_share_directory
-
-    try:
-        return Path(get_package_share_directory("treadgait_ros")) / "config"
-    except PackageNotFoundError as err:
-        raise InputError("package treadgait_ros: no config folder found (source tree or install)") from err
 
 
 def resolve_config_file(value: str, subfolder: str, parameter: str) -> Path:
