@@ -10,6 +10,7 @@ surface is y = 0.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
 
 import casadi as ca
@@ -168,8 +169,10 @@ def _parse_motion(name: str, raw: dict | None, study: BlockStudy, intervals: int
 
 
 # ---- statics of the contact --------------------------------------------------------------------
+@lru_cache(maxsize=8)
 def resting_height(model, belt_velocity: float = 0.0) -> float:
-    """Block centre height (block_ty, m) at which the contact carries the weight, level block."""
+    """Block centre height (block_ty, m) at which the contact carries the weight, level block
+    (solved once per model and belt velocity: references and bounds all use it)."""
     weight = model.total_mass * -model.gravity[1]
     idx = model.coordinate_names.index("block_ty")
     centre0 = float(model.contact_sphere_centres(np.zeros(model.nq))[1, 0])
