@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from treadgait_ros.models import GAIT_MODEL, load_model
+from treadgait_ros.models.forward import simulate
 from treadgait_ros.models.paths import FAR_WIDTHS
 
 BLOCK = GAIT_MODEL.parents[1] / "block" / "block_on_belt.osim"
@@ -22,16 +23,11 @@ def _state(model, seed):
 
 
 def test_passive_skeleton_conserves_energy(gait):
-    """Forward dynamics M(q) qdd = -tau(q, qd, 0) for 1 s (CVODES) keeps KE + PE."""
-    q, qd, qdd = (ca.SX.sym(n, gait.nq) for n in ("q", "qd", "qdd"))
-    tau = gait.generalized_forces(q, qd, qdd)
-    mass_matrix = ca.jacobian(tau, qdd)
-    bias = ca.substitute(tau, qdd, ca.DM.zeros(gait.nq))
-    ode = {"x": ca.vertcat(q, qd), "ode": ca.vertcat(qd, ca.solve(mass_matrix, -bias))}
-    sim = ca.integrator("passive", "cvodes", ode, 0.0, 1.0,
-                        {"abstol": 1e-12, "reltol": 1e-12, "max_num_steps": 100000})
+    """Forward dynamics of the bare skeleton, M(q) qdd = -tau(q, qd, 0), for 1 s (CVODES),
+    keeps KE + PE."""
     q0, qd0 = _state(gait, 0)
-    x1 = np.array(sim(x0=np.concatenate([q0, qd0]))["xf"]).ravel()
+    q, qd = simulate(gait, q0, qd0, [0.0, 1.0], passive=True, rtol=1e-12, atol=1e-12)
+    x1 = np.concatenate([q[-1], qd[-1]])
     energy = [float(gait.kinetic_energy(x[:gait.nq], x[gait.nq:]) + gait.potential_energy(x[:gait.nq]))
               for x in (np.concatenate([q0, qd0]), x1)]
     kinetic = max(float(gait.kinetic_energy(q0, qd0)), float(gait.kinetic_energy(x1[:10], x1[10:])))
@@ -58,8 +54,15 @@ def test_velocities_are_time_derivatives(gait):
     point = gait.point_position("calcn_r", [0.1, 0.02, 0.0])
     assert np.allclose(gait.point_velocity("calcn_r", [0.1, 0.02, 0.0])(q, qd), dq(point), atol=1e-7)
     assert np.allclose(gait.com_velocity(q, qd), dq(gait.com_position), atol=1e-7)
-    assert np.allclose(gait.muscle_tendon_velocities(q, qd), dq(gait.muscle_tendon_lengths),
-                       atol=1e-7)
+    # Lengthening speeds are -r qd with OpenSim's (geometric) moment arms: the time derivative
+    # of the length except within a few ramp widths of a conditional-point switch.
+    far = np.ones(gait.n_muscles, bool)
+    for muscle, coord, value, width in gait.conditional_switches():
+        if abs(q[gait.coordinate_names.index(coord)] - value) < FAR_WIDTHS * width:
+            far[gait.muscle_names.index(muscle)] = False
+    assert far.sum() >= gait.n_muscles // 2
+    speeds = np.array(gait.muscle_tendon_velocities(q, qd)).ravel()
+    assert np.allclose(speeds[far], dq(gait.muscle_tendon_lengths).ravel()[far], atol=1e-7)
     arms = np.array(gait.moment_arms(q))
     assert np.allclose(arms @ qd, -np.array(gait.muscle_tendon_velocities(q, qd)).ravel())
 

@@ -10,7 +10,7 @@ import pytest
 
 from treadgait_ros.cli.main import main
 from treadgait_ros.models import GAIT_MODEL, ModelEdits, load_model
-from treadgait_ros.oracle.compare import compare
+from treadgait_ros.oracle.compare import compare, evaluate, load_settings, sample_states
 from treadgait_ros.oracle.runner import OracleError, opensim_python, run_opensim
 
 pytestmark = pytest.mark.opensim
@@ -62,10 +62,53 @@ def test_gait_muscle_geometry_within_issue_tolerances(gait_report):
 
 def test_gait_muscle_forces_and_activation(gait_report):
     assert gait_report["muscle_force_far_from_switch"]["max_rel"] < 1e-6
-    # At a switch OpenSim's length jumps (0.36 mm for the gastrocnemius); any continuous
-    # path is off by half of it there, which moves the force by about 1 %.
-    assert gait_report["muscle_force"]["max_rel"] < 0.02
+    assert gait_report["muscle_force"]["max_rel"] < 0.01
     assert gait_report["activation_rate"]["max_rel"] < 1e-9
+
+
+def test_gait_errors_at_switches_are_bounded_and_confined():
+    """States placed at and around every conditional-point switch (OpenSim's length jumps
+    there, by 0.36 mm for the gastrocnemius): the length is off by at most half the jump,
+    the moment arm by at most half of its own jump (0.42 mm for the iliopsoas, 6 mm for
+    the vasti at -81 deg knee, outside the gait range); for the muscles whose switches lie
+    in the gait ranges (gastrocnemius, iliopsoas) the force stays within 1 % even at the
+    switch; and the errors vanish a few ramp widths away."""
+    model = load_model(GAIT_MODEL)
+    base = sample_states(model, 8, 5, load_settings())
+    offsets = np.array([0.0, 0.25, 1.0, 8.0])
+    rows = []
+    for muscle, coord, value, width in model.conditional_switches():
+        k = model.coordinate_names.index(coord)
+        lo, hi = model.coordinate_range(coord)
+        for offset in offsets:
+            for sign in (-1.0, 1.0):
+                if lo <= value + sign * offset * width <= hi:  # inside the .osim range
+                    rows.append((model.muscle_names.index(muscle), k,
+                                 value + sign * offset * width, offset))
+    n = len(rows) * len(base["q"])
+    s = {key: np.repeat(values, len(rows), axis=0) for key, values in base.items()}
+    for r, (_, k, q_k, _) in enumerate(rows):
+        s["q"][r::len(rows), k] = q_k
+    ours = evaluate(model, s)
+    ref = run_opensim(GAIT_MODEL, model.coordinate_names, model.muscle_names,
+                      model.contact_names, ["muscle_tendon_length", "moment_arm",
+                                            "muscle_force"], s["q"], s["qd"], s["qdd"],
+                      s["a"], s["e"])
+    j = np.tile([row[0] for row in rows], n // len(rows))
+    where = np.tile([row[3] for row in rows], n // len(rows))
+    idx = np.arange(n)
+    length_err = np.abs(ours["muscle_tendon_length"] - ref["muscle_tendon_length"])[idx, j]
+    arm_err = np.abs(ours["moment_arm"] - ref["moment_arm"])[idx, j].max(axis=1)
+    f_ref = ref["muscle_force"][idx, j]
+    force_err = np.abs(ours["muscle_force"][idx, j] - f_ref) / np.abs(f_ref)
+    gait = np.isin(j, [model.muscle_names.index(m) for m in ("gastroc_r", "gastroc_l",
+                                                             "iliopsoas_r", "iliopsoas_l")])
+    far = where == 8.0
+    assert length_err.max() < 1.75e-3 and arm_err.max() < 6.5e-3  # vasti / rectus, -81 deg
+    assert length_err[gait].max() < 0.19e-3 and arm_err[gait].max() < 0.5e-3
+    assert force_err[gait].max() < 0.01
+    assert length_err[far].max() < 1e-8 and arm_err[far].max() < 1e-8
+    assert force_err[far].max() < 1e-6
 
 
 def test_block_model_without_muscles_matches():

@@ -41,3 +41,22 @@ def test_report_sets_ours_beside_the_papers(study):
     frame = data["comparisons"]["treadmill_vs_overground_frame_change"]
     assert frame["hip_flexion_r"] < 1e-3  # the frame-change check the paper could not make
     assert "![speeds](fig4_speeds.png)" in report
+
+
+def test_report_says_which_step_times_sit_on_their_bounds(study):
+    out, _ = study
+    report = (out / "report.md").read_text()
+    data = json.loads((out / "study.json").read_text())
+    lo, hi = data["settings"]["step_time_bounds"]
+    on_bound = [speed for speed, t in data["treadmill_half_cycle_s"].items()
+                if min(t - lo, hi - t) < 1e-3 * (hi - lo)]
+    line = next(x for x in report.splitlines() if x.startswith("- **Step time"))
+    if on_bound:
+        assert line.startswith("- **Step time sits on its bound at "), line
+        for speed, t in data["treadmill_half_cycle_s"].items():
+            assert (f"{speed} m/s ({t:.3f} s)" in line) == (speed in on_bound), (speed, line)
+    else:
+        assert line.startswith("- **Step times are predicted"), line
+    hip = data["treadmill"]
+    rises = hip["1.8"]["peak_hip_extension_deg"] > hip["0.7"]["peak_hip_extension_deg"]
+    assert ("- **Hip extension rises with speed" in report) == rises

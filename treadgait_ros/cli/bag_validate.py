@@ -21,6 +21,7 @@ from treadgait_ros.collocation import Solution
 from treadgait_ros.errors import InputError
 from treadgait_ros.metrics.gait import GAIT_MEASURES, gait_measures
 from treadgait_ros.models import ModelEdits, load_model
+from treadgait_ros.nodes import SOLUTION_TOPIC
 from treadgait_ros.planning.cache import model_id
 from treadgait_ros.problems.gait_prediction import stride_data, stride_outputs
 from treadgait_ros.problems.gait_settings import load_gait_settings
@@ -30,7 +31,6 @@ from treadgait_ros.recording.reader import BagReader
 from treadgait_ros.settings import load_parameters
 from treadgait_ros.visualization.frames import vector_to_ros
 
-SOLUTION_TOPIC = "/gait/solution"
 FEET = {"left": "l", "right": "r"}
 
 

@@ -54,7 +54,8 @@ along ground x (0: fixed ground; < 0: belt moving backwards):
 
 Smoothing (documented where it is done, measured in test/test_model_vs_opensim.py):
 conditional path points are blended with logistic (tanh) ramps at the ends of their
-coordinate range, each ramp's width set from the length jump it smooths (models/paths.py);
+coordinate range, moment arms (the geometric ones of the active path) blended alike
+(models/paths.py);
 model.conditional_switches() lists them, model.exact_muscle_tendon_lengths() gives OpenSim's
 non-smooth lengths.  Moving path points use OpenSim's SimmSpline exactly (piecewise cubic,
 C2 inside its knots).

@@ -2,7 +2,8 @@
 
 The residual r(q, qd, qdd, a, u, v_belt) of Model.dynamics_residual is affine in qdd, so
 qdd = -(dr/dqdd)^-1 r(q, qd, 0, ...). Locked coordinates keep zero acceleration (their
-residual is the constraint force that holds them and is dropped). Simulation integrates q, qd
+residual is the constraint force that holds them and is dropped). `passive` leaves out
+muscles, actuators and contacts: the bare skeleton under gravity. Simulation integrates q, qd
 with CasADi's CVODES at constant activations a and controls u.
 """
 from __future__ import annotations
@@ -11,9 +12,9 @@ import casadi as ca
 import numpy as np
 
 
-def forward_dynamics(model, locked: tuple[str, ...] = ()) -> ca.Function:
+def forward_dynamics(model, locked: tuple[str, ...] = (), passive: bool = False) -> ca.Function:
     """Function (q, qd, a, u, belt_velocity) -> qdd [rad/s^2 or m/s^2]; `locked` names
-    coordinates held at their current value."""
+    coordinates held at their current value; `passive`: skeleton only (a, u ignored)."""
     for name in locked:
         model.coordinate_range(name)  # raises for an unknown coordinate
     free = [i for i, n in enumerate(model.coordinate_names) if n not in locked]
@@ -24,7 +25,8 @@ def forward_dynamics(model, locked: tuple[str, ...] = ()) -> ca.Function:
         qdd[i] = qdd_free[k]
     a, u = ca.SX.sym("a", model.n_muscles), ca.SX.sym("u", model.n_actuators)
     vb = ca.SX.sym("belt_velocity")
-    r = model.dynamics_residual(q, qd, qdd, a, u, vb)[free]
+    r = (-model.generalized_forces(q, qd, qdd) if passive
+         else model.dynamics_residual(q, qd, qdd, a, u, vb))[free]
     jac = ca.jacobian(r, qdd_free)
     r0 = ca.substitute(r, qdd_free, ca.DM.zeros(len(free)))
     qdd[free] = -ca.solve(jac, r0)
@@ -33,11 +35,11 @@ def forward_dynamics(model, locked: tuple[str, ...] = ()) -> ca.Function:
 
 
 def simulate(model, q0, qd0, times, *, belt_velocity: float = 0.0, a=None, u=None,
-             locked: tuple[str, ...] = (), rtol: float = 1e-10,
+             locked: tuple[str, ...] = (), passive: bool = False, rtol: float = 1e-10,
              atol: float = 1e-12) -> tuple[np.ndarray, np.ndarray]:
     """Integrate from (q0, qd0) and return q, qd at times (s, first = 0): two (n, nq) arrays.
-    Locked coordinates should start with zero speed."""
-    fd = forward_dynamics(model, locked)
+    Locked coordinates should start with zero speed; `passive` as in forward_dynamics."""
+    fd = forward_dynamics(model, locked, passive)
     a = np.zeros(model.n_muscles) if a is None else np.asarray(a, dtype=float)
     u = np.zeros(model.n_actuators) if u is None else np.asarray(u, dtype=float)
     x = ca.SX.sym("x", 2 * model.nq)

@@ -112,22 +112,23 @@ class Model:
                                    ["q"], ["energy"])
 
         # Muscles.
-        q_default = [c.default_value for c in spec.coordinates]
-        self.path_widths = [paths.switch_widths(mb, m.path, q_default) for m in spec.muscles]
+        self.path_widths = [paths.switch_widths(mb, m.path) for m in spec.muscles]
         lengths = ca.vertcat(*[paths.path_length_expr(mb, m.path, w)
                                for m, w in zip(spec.muscles, self.path_widths)]) \
             if spec.muscles else ca.SX(0, 1)
-        dl_dq = ca.jacobian(lengths, q)
-        speeds = ca.mtimes(dl_dq, qd)
+        arms = ca.vertcat(*[paths.path_moment_arm_expr(mb, m.path, w)
+                            for m, w in zip(spec.muscles, self.path_widths)]) \
+            if spec.muscles else ca.SX(0, self.nq)
+        speeds = -ca.mtimes(arms, qd)
         forces = ca.vertcat(*[muscle.tendon_force_expr(m, a[i], lengths[i], speeds[i])
                               for i, m in enumerate(spec.muscles)]) if spec.muscles else ca.SX(0, 1)
         rates = ca.vertcat(*[muscle.activation_rate_expr(m, e[i], a[i])
                              for i, m in enumerate(spec.muscles)]) if spec.muscles else ca.SX(0, 1)
-        tau_muscles = -ca.mtimes(dl_dq.T, forces) if spec.muscles else ca.SX.zeros(self.nq)
+        tau_muscles = ca.mtimes(arms.T, forces) if spec.muscles else ca.SX.zeros(self.nq)
         self.muscle_tendon_lengths = fn("muscle_tendon_lengths", [q], [lengths], ["q"], ["lmt"])
         self.muscle_tendon_velocities = fn("muscle_tendon_velocities", [q, qd], [speeds],
                                            ["q", "qd"], ["vmt"])
-        self.moment_arms = fn("moment_arms", [q], [-dl_dq], ["q"], ["moment_arms"])
+        self.moment_arms = fn("moment_arms", [q], [arms], ["q"], ["moment_arms"])
         self.muscle_forces = fn("muscle_forces", [a, q, qd], [forces], ["a", "q", "qd"],
                                 ["tendon_force"])
         self.activation_rate = fn("activation_rate", [e, a], [rates], ["e", "a"], ["adot"])

@@ -14,6 +14,14 @@ from treadgait_ros.settings import config_dir
 BELT_SPEED_TOPIC = "/treadmill/belt_speed_cmd"        # std_msgs/Float64, m/s, + = belt moving posteriorly
 PROTOCOL_STATUS_TOPIC = "/treadmill/protocol_status"  # treadgait_msgs/ProtocolStatus
 PROTOCOL_SERVICE_PREFIX = "/treadmill/protocol/"      # + start | pause | resume | stop (std_srvs/Trigger)
+SOLUTION_TOPIC = "/gait/solution"                     # treadgait_msgs/GaitSolution (latched)
+TRAJECTORY_TOPIC = "/gait/trajectory"                 # trajectory_msgs/JointTrajectory (latched)
+SOLVE_SERVICE = "/gait/solve"                         # treadgait_msgs/SolveGait
+JOINT_STATES_TOPIC = "/joint_states"                  # sensor_msgs/JointState, playback
+TF_TOPIC, TF_STATIC_TOPIC = "/tf", "/tf_static"       # tf2_msgs/TFMessage
+GRF_TOPICS = {"left": "/grf/left", "right": "/grf/right"}  # geometry_msgs/WrenchStamped
+DESCRIPTION_TOPIC = "/robot_description"              # std_msgs/String, URDF (latched)
+DIAGNOSTICS_TOPIC = "/diagnostics"                    # diagnostic_msgs/DiagnosticArray
 
 
 def resolve_config_file(value: str, subfolder: str, parameter: str) -> Path:

@@ -43,7 +43,9 @@ from treadgait_msgs.srv import SolveGait
 
 from treadgait_ros.errors import InputError
 from treadgait_ros.models import ModelEdits, load_model
-from treadgait_ros.nodes import BELT_SPEED_TOPIC, declare
+from treadgait_ros.nodes import (BELT_SPEED_TOPIC, DESCRIPTION_TOPIC, DIAGNOSTICS_TOPIC,
+                                 GRF_TOPICS, JOINT_STATES_TOPIC, SOLUTION_TOPIC, SOLVE_SERVICE,
+                                 TF_STATIC_TOPIC, TF_TOPIC, TRAJECTORY_TOPIC, declare)
 from treadgait_ros.nodes.lifecycle import SHUTDOWN, close, create
 from treadgait_ros.planning import (GaitPlayback, SolutionCache, SolveWorker, model_id, plan_from_entry,
                                     solution_fields, speed_key)
@@ -54,14 +56,6 @@ from treadgait_ros.settings import DATA_DIR, load_parameters
 from treadgait_ros.visualization import belt_transform, body_transforms, model_to_urdf, tree_transforms
 from treadgait_ros.visualization.urdf import BELT_JOINT, ROOT
 
-SOLUTION_TOPIC = "/gait/solution"
-TRAJECTORY_TOPIC = "/gait/trajectory"
-SOLVE_SERVICE = "/gait/solve"
-JOINT_STATES_TOPIC = "/joint_states"
-TF_TOPIC, TF_STATIC_TOPIC = "/tf", "/tf_static"
-GRF_TOPICS = {"left": "/grf/left", "right": "/grf/right"}
-DESCRIPTION_TOPIC = "/robot_description"
-DIAGNOSTICS_TOPIC = "/diagnostics"
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 LOG_EVERY = 25   # solver iterations between progress log lines
 

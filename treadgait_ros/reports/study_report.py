@@ -52,13 +52,15 @@ def write_study(block_model, gait_model, settings, r: StudyResult, out: Path) ->
     data = {
         "block": {k: v.measures for k, v in r.block.items()},
         "treadmill": {f"{k:g}": v.measures for k, v in r.treadmill.items()},
+        "treadmill_half_cycle_s": {f"{k:g}": v.half.duration for k, v in r.treadmill.items()},
         "overground": r.overground.measures,
         "overground_from_treadmill": r.overground_from_treadmill.measures,
         "treadmill_from_overground": r.treadmill_from_overground.measures,
         "tracking": r.tracking.measures,
         "comparisons": r.comparisons,
         "settings": {"scheme": settings.scheme, "intervals": settings.intervals,
-                     "tolerance": settings.tolerance},
+                     "tolerance": settings.tolerance,
+                     "step_time_bounds": list(settings.step_time_bounds)},
     }
     (out / "study.json").write_text(json.dumps(data, indent=1))
     report = out / "report.md"
@@ -141,7 +143,7 @@ def render(r: StudyResult, settings) -> str:
         ratio = m["step_length_m"] / (res.surface.speed * m["step_time_s"])
         lines.append(f"| {label} | {m['converged']} | {m['iterations']} | {m['mean_com_speed_ground_mps']:+.4f} | "
                      f"{m['mean_vgrf_bw']:.4f} | {ratio:.4f} |")
-    lines += ["", "## 6. What we trust, and why", ""] + trust(r) + [""]
+    lines += ["", "## 6. What we trust, and why", ""] + trust(r, settings) + [""]
     return "\n".join(lines) + "\n"
 
 
@@ -151,7 +153,7 @@ def _least(stride, coordinate: str) -> float:
     return float(np.rad2deg(stride[name].min()))
 
 
-def trust(r: StudyResult) -> list[str]:
+def trust(r: StudyResult, settings) -> list[str]:
     """Plain statements, each backed by a number of this run."""
     fc = r.comparisons["treadmill_vs_overground_frame_change"]
     ind = r.comparisons["treadmill_vs_overground_independent"]
@@ -180,15 +182,39 @@ def trust(r: StudyResult) -> list[str]:
         "- **Speed trends** (section 2) are those of local optima reached by continuation from 1.2 m/s; "
         "another path can reach other optima. We trust the directions that are large compared with "
         "the differences between local optima above, less so small ones.",
-        "- **Hip extension does not follow the paper.** Ours is OpenSim's hip_flexion (pelvis to "
-        "femur), negated: " + ", ".join(f"{res.measures['peak_hip_extension_deg']:.1f} deg at {sp:g} m/s"
-                                        for sp, res in r.treadmill.items()) +
-        "; the reference gait never extends the hip past the pelvis either. Pelvis tilt reaches "
-        + ", ".join(f"{_least(res.stride, 'pelvis_tilt'):.1f} deg at {sp:g} m/s" for sp, res in r.treadmill.items())
-        + " (bounds [-20, -10] deg from Moco's example). Moco's hip bound (-10 deg) would not admit "
-        "the paper's 14.9 deg, so the paper must have reported another angle or used other bounds. "
-        "We do not trust either number as a prediction of human hip extension.",
+        hip_statement(r),
+        step_time_statement(r, settings),
         "- **The block** follows rigid-body dynamics with the contact law (tests: static penetration, "
         "belt drag, Newton's law in the vertical); its numbers depend on contact parameters the paper "
         "does not give.",
     ]
+
+
+def hip_statement(r: StudyResult) -> str:
+    """Peak hip extension across speeds, and why ours cannot reach the paper's 14.9 deg."""
+    peaks = {sp: res.measures["peak_hip_extension_deg"] for sp, res in r.treadmill.items()}
+    rises = peaks[max(peaks)] > peaks[min(peaks)]
+    listing = ", ".join(f"{v:.1f} deg at {sp:g} m/s" for sp, v in peaks.items())
+    tilt = ", ".join(f"{_least(res.stride, 'pelvis_tilt'):.1f} deg at {sp:g} m/s"
+                     for sp, res in r.treadmill.items())
+    head = ("- **Hip extension rises with speed, as in the paper, but stays smaller.**" if rises
+            else "- **Hip extension does not rise with speed, unlike the paper.**")
+    return (f"{head} Ours is OpenSim's hip_flexion (pelvis to femur), negated: {listing}. Least "
+            f"pelvis tilt: {tilt} (bounds [-20, -10] deg from Moco's example). Moco's hip bound "
+            "(-10 deg) would not admit the paper's 14.9 deg, so the paper must have reported another "
+            "angle or used other bounds: we trust the direction, not the paper's magnitude.")
+
+
+def step_time_statement(r: StudyResult, settings) -> str:
+    """Which treadmill half cycles (step times) sit on their bounds: set by them, not predicted."""
+    lo, hi = settings.step_time_bounds
+    times = {sp: res.half.duration for sp, res in r.treadmill.items()}
+    on_bound = [f"{sp:g} m/s ({t:.3f} s)" for sp, t in times.items()
+                if min(t - lo, hi - t) < 1e-3 * (hi - lo)]
+    listing = ", ".join(f"{t:.3f} s at {sp:g} m/s" for sp, t in times.items())
+    if not on_bound:
+        return (f"- **Step times are predicted, inside their bounds** [{lo:g}, {hi:g}] s: {listing}.")
+    return (f"- **Step time sits on its bound at {', '.join(on_bound)}**: bounds [{lo:g}, {hi:g}] s "
+            f"(Moco's example, which the paper used: its 0.59 s and 0.40 s sit on them too). There "
+            "the cadence is set by the bound, not predicted, and the step length follows from it; "
+            f"we trust those numbers only as the paper's setting reproduced. All step times: {listing}.")
