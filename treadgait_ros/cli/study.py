@@ -23,7 +23,9 @@ def add_parser(subparsers) -> None:
 
 def run(args) -> int:
     """Run the study and write report.md; exit 1 when any solve did not converge."""
-    settings = load_gait_settings().with_overrides(intervals=args.mesh)
+    defaults = load_gait_settings()  # the paper's step-time bounds, to reproduce it
+    settings = defaults.with_overrides(intervals=args.mesh,
+                                       step_time_bounds=defaults.paper_step_time_bounds)
     block_study = load_block_study()
     out = output_dir(args.out)
     block_model, gait_model = load_model(block_study.model_file), load_model(settings.model_file)
