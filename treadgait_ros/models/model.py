@@ -113,12 +113,10 @@ class Model:
 
         # Muscles.
         self.path_widths = [paths.switch_widths(mb, m.path) for m in spec.muscles]
-        lengths = ca.vertcat(*[paths.path_length_expr(mb, m.path, w)
-                               for m, w in zip(spec.muscles, self.path_widths)]) \
-            if spec.muscles else ca.SX(0, 1)
-        arms = ca.vertcat(*[paths.path_moment_arm_expr(mb, m.path, w)
-                            for m, w in zip(spec.muscles, self.path_widths)]) \
-            if spec.muscles else ca.SX(0, self.nq)
+        pairs = [paths.smoothed_path_expr(mb, m.path, w)
+                 for m, w in zip(spec.muscles, self.path_widths)]
+        lengths = ca.vertcat(*[pair[0] for pair in pairs]) if pairs else ca.SX(0, 1)
+        arms = ca.vertcat(*[pair[1] for pair in pairs]) if pairs else ca.SX(0, self.nq)
         speeds = -ca.mtimes(arms, qd)
         forces = ca.vertcat(*[muscle.tendon_force_expr(m, a[i], lengths[i], speeds[i])
                               for i, m in enumerate(spec.muscles)]) if spec.muscles else ca.SX(0, 1)
@@ -174,7 +172,7 @@ class Model:
     def exact_muscle_tendon_lengths(self) -> ca.Function:
         """Function q -> OpenSim's non-smooth lengths (hard conditional-point switches),
         to measure the smoothing error of muscle_tendon_lengths."""
-        lengths = [paths.path_length_expr(self.mb, m.path) for m in self.spec.muscles]
+        lengths = [paths.exact_path_length_expr(self.mb, m.path) for m in self.spec.muscles]
         out = ca.vertcat(*lengths) if lengths else ca.SX(0, 1)
         return ca.Function("exact_muscle_tendon_lengths", [self.mb.q], [out], ["q"], ["lmt"])
 

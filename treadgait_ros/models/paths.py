@@ -97,24 +97,22 @@ def _expected_length(path: tuple[PathPointSpec, ...], positions, weights) -> ca.
     return length
 
 
-def path_length_expr(mb: Multibody, path: tuple[PathPointSpec, ...], widths=None) -> ca.SX:
-    """Muscle-tendon length [m] of one path (SX in q): smoothed with `widths` (one
-    (W_lo, W_hi) per path point, see switch_widths), or OpenSim's exact non-smooth length
-    with widths None."""
+def exact_path_length_expr(mb: Multibody, path: tuple[PathPointSpec, ...]) -> ca.SX:
+    """OpenSim's non-smooth muscle-tendon length [m] of one path (SX in q): hard switches."""
     positions = [point_position(mb, p) for p in path]
-    weights = [point_weight(mb, p, None if widths is None else widths[k])
-               for k, p in enumerate(path)]
-    return _expected_length(path, positions, weights)
+    return _expected_length(path, positions, [point_weight(mb, p, None) for p in path])
 
 
-def path_moment_arm_expr(mb: Multibody, path: tuple[PathPointSpec, ...], widths) -> ca.SX:
-    """Moment arms [m or 1] of one path about every coordinate, (1, nq) SX in q: -dL/dq at
-    frozen activity weights (module docstring), OpenSim's geometric moment arms blended."""
+def smoothed_path_expr(mb: Multibody, path: tuple[PathPointSpec, ...], widths) -> tuple:
+    """(length [m], moment arms [m or 1] about every coordinate (1, nq)) of one path, SX in q,
+    from one expression: L(q, w) and -dL/dq at frozen activity weights (module docstring),
+    both evaluated at w = w(q) for the ramp `widths` (see switch_widths)."""
     positions = [point_position(mb, p) for p in path]
     frozen = ca.SX.sym("w", len(path))
     length = _expected_length(path, positions, [frozen[k] for k in range(len(path))])
     weights = ca.vertcat(*[point_weight(mb, p, widths[k]) for k, p in enumerate(path)])
-    return ca.substitute(-ca.jacobian(length, mb.q), frozen, weights)
+    out = ca.substitute([length, -ca.jacobian(length, mb.q)], [frozen], [weights])
+    return out[0], out[1]
 
 
 def switch_widths(mb: Multibody, path: tuple[PathPointSpec, ...]) -> list:
