@@ -8,8 +8,9 @@ OpenSim: InverseDynamicsSolver.solve at the same states, in its own process (.ve
 forces off (gravity only), so it does less work than our residual (no muscles or contacts).
 Ours is timed per Python call (one state) and per state inside one `.map(N)` call (what a
 collocation NLP does); OpenSim's time includes setting the state from Python (10
-Coordinate.setValue / setSpeedValue) and one solve.  Prints mean wall time per state [us]
-and the ratios.
+Coordinate.setValue / setSpeedValue) and one solve.  Also timed: the transforms of every
+link that the planner publishes on /tf per playback sample (visualization.body_transforms).
+Prints mean wall time per state [us] and the ratios.
 """
 from __future__ import annotations
 
@@ -23,6 +24,7 @@ from treadgait_ros.models import GAIT_MODEL, load_model
 from treadgait_ros.models.model import FUNCTION_OPTIONS
 from treadgait_ros.oracle.compare import load_settings, sample_states
 from treadgait_ros.oracle.runner import run_opensim
+from treadgait_ros.visualization import body_transforms
 
 
 def _seconds_per_call(function, args_per_state, repeats: int) -> float:
@@ -55,6 +57,7 @@ def main(argv=None) -> int:
     n = args.states
     t_res_map = _seconds_per_call(residual.map(n), [stacked], args.repeats) / n
     t_jac_map = _seconds_per_call(jac.map(n), [stacked], args.repeats) / n
+    t_tf = _seconds_per_call(lambda q: body_transforms(model, q), [st[:1] for st in states], args.repeats)
     ref = run_opensim(args.model, model.coordinate_names, model.muscle_names, model.contact_names,
                       ["inverse_dynamics_seconds"], s["q"], s["qd"], s["qdd"],
                       timing_repeats=args.repeats)
@@ -63,7 +66,8 @@ def main(argv=None) -> int:
           f"{model.n_contacts} contacts; {args.states} states x {args.repeats} repeats")
     shape = f"{jac.size_out(0)[0]}x{jac.size_out(0)[1]}, nnz {jac.sparsity_out(0).nnz()}"
     rows = [("residual, one call per state", t_res), ("residual, in map(N)", t_res_map),
-            (f"Jacobian ({shape}), one call", t_jac), ("Jacobian, in map(N)", t_jac_map)]
+            (f"Jacobian ({shape}), one call", t_jac), ("Jacobian, in map(N)", t_jac_map),
+            ("/tf of every link (body_transforms)", t_tf)]
     print(f"  {'OpenSim inverse dynamics':44s} {t_os * 1e6:9.1f} us")
     for label, t in rows:
         print(f"  {label:44s} {t * 1e6:9.1f} us   ratio to OpenSim ID {t / t_os:7.3f}")

@@ -10,8 +10,7 @@ treadgait_gait:
     constraint_tolerance: 1.0e-4
     max_iterations: 1500
     speed_limits: [0.5, 2.0]                           # admissible walking / belt speeds
-    step_time_bounds: [0.25, 0.8]                      # half-cycle duration of a prediction (s)
-    paper_step_time_bounds: [0.4, 0.6]                 # the study's: Moco's example, which the paper used
+    step_time_bounds: [0.25, 0.8]                      # half-cycle duration of a prediction (s); config/study.yaml has the paper's
     effort_exponent: 3
     tracking:
       coordinate_weight: 10.0                          # per rad^2 (m^2) s

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# Sets everything up, then runs the test suite (benchmarks excluded). Exit code: pytest's.
+# Sets everything up, then runs the test suite (benchmarks excluded) on TREADGAIT_TEST_WORKERS
+# pytest-xdist workers (default 2, one per core of the CI machine; 0 runs in this process).
+# Each test file stays on one worker (test/conftest.py). Exit code: pytest's.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 source scripts/ros_env.sh
 export MPLBACKEND=Agg
-exec .venv/bin/python -m pytest test "$@"
+exec .venv/bin/python -m pytest test -n "${TREADGAIT_TEST_WORKERS:-2}" --dist loadgroup --no-loadscope-reorder "$@"

@@ -1,9 +1,40 @@
-"""Shared fixtures: where the repository and the machine's ../shared folder are."""
+"""Shared fixtures: where the repository and the machine's ../shared folder are, and one coarse
+gait solve for every test file that only needs some converged gait.
+
+Under pytest-xdist (scripts/test.sh runs two workers) each test file stays on one worker, so its
+module fixtures are computed once; the files that share `coarse_gait` stay together.
+"""
 from pathlib import Path
 
 import pytest
 
+from treadgait_ros.models import load_model
+from treadgait_ros.problems.gait_prediction import GaitPredictor
+from treadgait_ros.problems.gait_problem import Surface
+from treadgait_ros.problems.gait_settings import load_gait_settings
+
 REPO = Path(__file__).resolve().parents[1]
+COARSE_INTERVALS = 8
+COARSE_SPEED = 1.0   # m/s, treadmill
+COARSE_GAIT_FILES = {"test_gait.py", "test_planner.py", "test_planner_cache.py", "test_bag_validate.py"}
+
+
+LONGEST_FIRST = ("coarse_gait", "test_study.py", "test_colcon_build.py")  # minutes each; the rest, seconds
+
+
+def _group(item) -> str:
+    name = item.path.name
+    return "coarse_gait" if name in COARSE_GAIT_FILES else name
+
+
+def pytest_collection_modifyitems(config, items):
+    """One xdist group per test file, except the files that share `coarse_gait` (one group);
+    the longest groups first, so that two workers finish together (scripts/test.sh keeps this
+    order: --no-loadscope-reorder)."""
+    for item in items:
+        item.add_marker(pytest.mark.xdist_group(_group(item)))
+    rank = {group: i for i, group in enumerate(LONGEST_FIRST)}
+    items.sort(key=lambda item: rank.get(_group(item), len(rank)))
 
 
 @pytest.fixture(scope="session")
@@ -19,3 +50,14 @@ def shared() -> Path:
     if not path.is_dir():
         pytest.skip("../shared is not on this machine")
     return path
+
+
+@pytest.fixture(scope="session")
+def coarse_gait():
+    """(settings, model, GaitResult): treadmill at COARSE_SPEED m/s on COARSE_INTERVALS mesh
+    intervals, predicted from its tracking solution; converged."""
+    settings = load_gait_settings().with_overrides(intervals=COARSE_INTERVALS)
+    model = load_model(settings.model_file)
+    result = GaitPredictor(model, settings).predict(Surface("treadmill", COARSE_SPEED))
+    assert result.measures["converged"], result.measures["status"]
+    return settings, model, result

@@ -2,9 +2,10 @@
 
 Importing this module sets, for the test process and every child, ROS_AUTOMATIC_DISCOVERY_RANGE=
 LOCALHOST, FASTRTPS_DEFAULT_PROFILES_FILE=config/fastdds_loopback.xml and one ROS_DOMAIN_ID per
-test run, and makes the built interfaces (treadgait_msgs, tf2_msgs: install/, scripts/build_ros.sh)
-importable in the child processes (not in the test process itself: its library path is fixed at start, so tests
-check custom types through the bags the recorder writes).
+test process (per run, per pytest-xdist worker), and makes the built interfaces (treadgait_msgs,
+tf2_msgs: install/, scripts/build_ros.sh) importable in the child processes (not in the test
+process itself: its library path is fixed at start, so tests check custom types through the
+bags the recorder writes).
 """
 from __future__ import annotations
 
@@ -24,7 +25,20 @@ SITE = Path("lib") / f"python{sys.version_info.major}.{sys.version_info.minor}" 
 MSGS_PREFIX = REPO / "install" / "treadgait_msgs"
 MSGS_SITE = MSGS_PREFIX / SITE
 INTERFACE_PREFIXES = [REPO / "install" / name for name in ("treadgait_msgs", "tf2_msgs")]
-DOMAIN_ID = 110 + os.getpid() % 100   # one per test run, in 110..209
+
+
+def _domain_id() -> int:
+    """A ROS_DOMAIN_ID in 110..209 of its own for this test process: per pytest run, and under
+    pytest-xdist per worker (workers of one run differ: their controller's id spaced by the
+    worker count, plus the worker's index)."""
+    worker, count = os.environ.get("PYTEST_XDIST_WORKER", ""), os.environ.get("PYTEST_XDIST_WORKER_COUNT")
+    if worker.startswith("gw") and count:
+        n = int(count)
+        return 110 + (n * (os.getppid() % (100 // n)) + int(worker[2:])) % 100
+    return 110 + os.getpid() % 100
+
+
+DOMAIN_ID = _domain_id()
 # Every topic of the node suite (issue 5) and its type: what a full bag holds.
 TOPIC_TYPES = {
     "/treadmill/belt_speed_cmd": "std_msgs/msg/Float64",

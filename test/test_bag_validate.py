@@ -7,13 +7,10 @@ import struct
 import numpy as np
 import pytest
 
+from conftest import COARSE_SPEED
 from ros_env import MSGS_PREFIX, VENV_BIN, requires_msgs
 from treadgait_ros.cli.main import main as treadgait
-from treadgait_ros.models import load_model
 from treadgait_ros.planning import model_id, plan_from_result, solution_fields
-from treadgait_ros.problems.gait_prediction import GaitPredictor
-from treadgait_ros.problems.gait_problem import Surface
-from treadgait_ros.problems.gait_settings import load_gait_settings
 from treadgait_ros.recording.typedefs import MessageDefinitions
 from treadgait_ros.recording.writer import BagWriter
 
@@ -24,12 +21,9 @@ T0 = 1_700_000_000_000_000_000  # ns
 
 
 @pytest.fixture(scope="module")
-def solved():
-    """(model, GaitSolution fields) of one small solve at 1.1 m/s."""
-    settings = load_gait_settings().with_overrides(intervals=8)
-    model = load_model(settings.model_file)
-    result = GaitPredictor(model, settings).predict(Surface("treadmill", 1.1))
-    assert result.measures["converged"]
+def solved(coarse_gait):
+    """(model, GaitSolution fields) of one small solve."""
+    settings, model, result = coarse_gait
     return model, solution_fields(model, plan_from_result(result), model_id(settings.model_file))
 
 
@@ -43,7 +37,7 @@ def write_bag(path, fields_list, extra_topic=False):
         writer.add_topic("/gait/solution", TYPE)
         if extra_topic:
             writer.add_topic("/treadmill/belt_speed_cmd", "std_msgs/msg/Float64")
-            writer.write("/treadmill/belt_speed_cmd", b"\x00\x01\x00\x00" + struct.pack("<d", 1.1), T0)
+            writer.write("/treadmill/belt_speed_cmd", b"\x00\x01\x00\x00" + struct.pack("<d", COARSE_SPEED), T0)
         for i, fields in enumerate(fields_list):
             values = dict(fields)
             for name in ("time", "positions", "velocities", "activations", "measure_values"):
@@ -62,7 +56,7 @@ def test_recorded_solutions_agree(tmp_path, solved, capsys):
     bag = write_bag(tmp_path / "bag", [fields, {**fields, "from_cache": True}], extra_topic=True)
     assert treadgait(["bag-validate", str(bag), "--plots", str(tmp_path / "plots")]) == 0
     out = capsys.readouterr().out
-    assert "2 gait solutions" in out and out.count("1.100 m/s") == 2 and "DISAGREES" not in out
+    assert "2 gait solutions" in out and out.count(f"{COARSE_SPEED:.3f} m/s") == 2 and "DISAGREES" not in out
     assert (tmp_path / "plots" / "gait.png").stat().st_size > 10_000
     assert (tmp_path / "plots" / "timeline.png").stat().st_size > 10_000
 

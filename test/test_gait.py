@@ -10,41 +10,45 @@ import sys
 import numpy as np
 import pytest
 
+from conftest import COARSE_INTERVALS, COARSE_SPEED
+from treadgait_ros.collocation.schemes import make_scheme
 from treadgait_ros.io.solution_files import write_solution
 from treadgait_ros.io.sto import read_sto
 from treadgait_ros.metrics.comparison import rmse
-from treadgait_ros.models import load_model
 from treadgait_ros.problems.gait_prediction import GaitPredictor
 from treadgait_ros.problems.gait_problem import Surface
 from treadgait_ros.problems.gait_settings import load_gait_settings
 from treadgait_ros.problems.gait_structure import gait_structure
 from treadgait_ros.problems.naming import activation_path, speed_path, value_path
 
-MESH = 12
-SETTINGS = load_gait_settings().with_overrides(intervals=MESH)
+SETTINGS = load_gait_settings().with_overrides(intervals=COARSE_INTERVALS)
+MESH = COARSE_INTERVALS
+BASE = f"treadmill {COARSE_SPEED:g}"          # conftest's coarse gait, predicted from tracking
+GROUND = f"overground {COARSE_SPEED:g}"
 
 
 @pytest.fixture(scope="module")
-def model():
-    return load_model(SETTINGS.model_file)
+def model(coarse_gait):
+    return coarse_gait[1]
 
 
 @pytest.fixture(scope="module")
-def runs(model):
-    """Treadmill 1.2 m/s from tracking; 0.7 and 1.8 m/s and overground 1.2 m/s from it."""
-    predictor = GaitPredictor(model, SETTINGS)
-    out = {"treadmill 1.2": predictor.predict(Surface("treadmill", 1.2))}
-    base = out["treadmill 1.2"].half
-    out["treadmill 0.7"] = predictor.predict(Surface("treadmill", 0.7), guess=base)
-    out["treadmill 1.8"] = predictor.predict(Surface("treadmill", 1.8), guess=base)
-    out["overground 1.2"] = predictor.predict(Surface("overground", 1.2), guess=base)
+def runs(coarse_gait):
+    """Treadmill at COARSE_SPEED from tracking (conftest); 0.7 and 1.8 m/s and overground at
+    COARSE_SPEED from it."""
+    settings, model, base = coarse_gait
+    predictor = GaitPredictor(model, settings)
+    out = {BASE: base}
+    out["treadmill 0.7"] = predictor.predict(Surface("treadmill", 0.7), guess=base.half)
+    out["treadmill 1.8"] = predictor.predict(Surface("treadmill", 1.8), guess=base.half)
+    out[GROUND] = predictor.predict(Surface("overground", COARSE_SPEED), guess=base.half)
     return out
 
 
 def test_every_prediction_converges(runs):
     for label, r in runs.items():
         assert r.measures["converged"], (label, r.measures["status"])
-    assert runs["treadmill 1.2"].measures["tracking_converged"]
+    assert runs[BASE].measures["tracking_converged"]
 
 
 def test_average_com_speed_relative_to_ground(runs):
@@ -59,22 +63,38 @@ def test_step_length_is_speed_times_step_time(runs):
         assert m["step_length_m"] == pytest.approx(r.surface.speed * m["step_time_s"], rel=0.01), label
 
 
-def test_stride_average_vertical_grf_is_body_weight(runs):
+def _scheme_average(time, values):
+    """Time average of samples on a stride's collocation grid, by the scheme's own quadrature
+    (the integral the defect equations impose, exact for the discrete solution)."""
+    scheme = make_scheme(SETTINGS.scheme)
+    m = len(scheme.tau) - 1
+    total = sum((time[i + m] - time[i]) * values[i:i + m + 1] @ scheme.weights
+                for i in range(0, len(time) - 1, m))
+    return total / (time[-1] - time[0])
+
+
+def test_stride_average_vertical_grf_is_body_weight(model, runs):
+    """Vertical momentum returns to its start over a periodic stride, so the average vertical
+    GRF is body weight: exactly for the scheme's quadrature, to a few per cent for the
+    trapezoidal average of the samples that `mean_vgrf_bw` reports on this coarse mesh."""
+    bw = model.total_mass * 9.80665
     for label, r in runs.items():
-        assert r.measures["mean_vgrf_bw"] == pytest.approx(1.0, abs=0.01), label
+        vgrf = r.outputs["grf_r"][:, 1] + r.outputs["grf_l"][:, 1]
+        assert _scheme_average(r.stride.time, vgrf) / bw == pytest.approx(1.0, abs=1e-3), label
+        assert r.measures["mean_vgrf_bw"] == pytest.approx(1.0, abs=0.03), label
 
 
 def test_states_continuous_across_the_mirrored_boundary(model, runs):
     """The second half starts where the first ended: x_right(T) = x_left(0) and so on, and
     the stride closes on itself (but for the forward translation)."""
     s = gait_structure(model)
-    half = runs["treadmill 1.2"].half
+    half = runs[BASE].half
     pairs = [(path(model, c), path(model, s.mirror(c))) for c in model.coordinate_names
              if c != s.forward_coordinate for path in (value_path, speed_path)]
     pairs += [(activation_path(m), activation_path(s.mirror(m))) for m in model.muscle_names]
     for name, mirror in pairs:
         assert half[name][-1] == pytest.approx(half[mirror][0], abs=2e-3), name
-    stride = runs["treadmill 1.2"].stride
+    stride = runs[BASE].stride
     for name, _ in pairs:
         assert stride[name][-1] == pytest.approx(stride[name][0], abs=2e-3), name
 
@@ -83,7 +103,7 @@ def test_treadmill_is_overground_seen_from_the_belt(model, runs):
     """Same cost and constraints, contact on a moving belt vs fixed ground: the same motion.
     The overground solve starts from the treadmill optimum moved into the ground frame; it is
     already optimal there (Galilean invariance of contact and dynamics)."""
-    tm, og = runs["treadmill 1.2"], runs["overground 1.2"]
+    tm, og = runs[BASE], runs[GROUND]
     for joint in ("hip_flexion_r", "knee_angle_r", "ankle_angle_r"):
         name = value_path(model, joint)
         assert rmse(np.rad2deg(tm.stride[name]), np.rad2deg(og.stride[name])) < 1.0, joint
@@ -111,7 +131,7 @@ def _cli(*args, timeout=600):
 
 
 def test_cli_predict_from_a_guess(tmp_path, runs):
-    guess = write_solution(runs["treadmill 1.2"].half, tmp_path / "guess.json")
+    guess = write_solution(runs[BASE].half, tmp_path / "guess.json")
     out = tmp_path / "p13"
     proc = _cli("--belt-speed", "1.3", "--mesh", str(MESH), "--guess", str(guess), "--out", str(out), "--json")
     assert proc.returncode == 0, proc.stderr

@@ -18,11 +18,9 @@ from rosbags.rosbag2 import Reader as RosbagsReader
 from ros_env import REPO, TOPIC_TYPES, node, probe, requires_msgs  # noqa: F401 (probe: fixture)
 from treadgait_ros.cli.bag_validate import bag_typestore
 from treadgait_ros.cli.main import main as treadgait
-from treadgait_ros.models import load_model
 from treadgait_ros.planning import SolutionCache
 from treadgait_ros.problems.gait_prediction import GaitPredictor
 from treadgait_ros.problems.gait_problem import Surface
-from treadgait_ros.problems.gait_settings import load_gait_settings
 from treadgait_ros.recording.reader import BagReader
 
 pytestmark = [pytest.mark.ros, requires_msgs]
@@ -34,17 +32,17 @@ LATCHED_DEPTH = 1
 
 
 @pytest.fixture(scope="module")
-def seeded(tmp_path_factory):
-    """A cache folder holding CACHED speeds at INTERVALS mesh intervals (solved with the library)."""
+def seeded(tmp_path_factory, coarse_gait):
+    """A cache folder holding CACHED speeds at INTERVALS mesh intervals (solved with the library:
+    the first is conftest's coarse gait, the second warm-started from it)."""
     folder = tmp_path_factory.mktemp("cache")
-    settings = load_gait_settings().with_overrides(intervals=INTERVALS)
-    model = load_model(settings.model_file)
-    cache, predictor, guess = SolutionCache(folder, settings), GaitPredictor(model, settings), None
-    for speed in CACHED:
-        result = predictor.predict(Surface("treadmill", speed), guess)
-        assert result.measures["converged"]
-        cache.put(speed, result.half, result.measures)
-        guess = result.half
+    settings, model, first = coarse_gait
+    assert first.surface.speed == CACHED[0] and settings.intervals == INTERVALS
+    cache = SolutionCache(folder, settings)
+    cache.put(CACHED[0], first.half, first.measures)
+    second = GaitPredictor(model, settings).predict(Surface("treadmill", CACHED[1]), first.half)
+    assert second.measures["converged"]
+    cache.put(CACHED[1], second.half, second.measures)
     return folder, model
 
 

@@ -9,12 +9,10 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from treadgait_ros.models import ModelEdits, load_model
+from treadgait_ros.models import ModelEdits
 from treadgait_ros.planning import (GaitPlayback, SolutionCache, SolveWorker, cache_key, model_id, plan_from_entry,
                                     plan_from_result, solution_fields, speed_key)
 from treadgait_ros.planning.cache import CacheEntry
-from treadgait_ros.problems.gait_prediction import GaitPredictor
-from treadgait_ros.problems.gait_problem import Surface
 from treadgait_ros.problems.gait_settings import load_gait_settings
 from treadgait_ros.problems.naming import value_path
 from treadgait_ros.visualization import rest_configuration
@@ -24,13 +22,10 @@ INTERVALS = 8
 
 
 @pytest.fixture(scope="module")
-def solved():
-    """(settings, model, GaitResult at SPEED m/s): one small solve for the module."""
-    settings = load_gait_settings().with_overrides(intervals=INTERVALS)
-    model = load_model(settings.model_file)
-    result = GaitPredictor(model, settings).predict(Surface("treadmill", SPEED))
-    assert result.measures["converged"]
-    return settings, model, result
+def solved(coarse_gait):
+    """(settings, model, GaitResult at SPEED m/s on INTERVALS mesh intervals)."""
+    assert coarse_gait[2].surface.speed == SPEED and coarse_gait[0].intervals == INTERVALS
+    return coarse_gait
 
 
 def test_key_changes_with_settings_edits_and_model_content_not_with_speed_limits(tmp_path):

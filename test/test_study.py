@@ -1,10 +1,16 @@
 """`treadgait study` end to end on a coarse mesh: every stage runs and the report shows our
-numbers beside the paper's, consistent with study.json."""
+numbers beside the paper's, consistent with study.json; its settings (config/study.yaml)."""
 import json
+import re
 import subprocess
 import sys
 
 import pytest
+
+from treadgait_ros.errors import InputError
+from treadgait_ros.problems.gait_settings import load_gait_settings
+from treadgait_ros.settings import default_parameters
+from treadgait_ros.studies.study_settings import load_study_settings
 
 
 @pytest.fixture(scope="module")
@@ -60,3 +66,48 @@ def test_report_says_which_step_times_sit_on_their_bounds(study):
     hip = data["treadmill"]
     rises = hip["1.8"]["peak_hip_extension_deg"] > hip["0.7"]["peak_hip_extension_deg"]
     assert ("- **Hip extension rises with speed" in report) == rises
+
+
+# --- settings (config/study.yaml) ------------------------------------------------------------
+
+
+def test_study_settings_give_the_papers_speeds_and_step_time_bounds():
+    study = load_study_settings()
+    assert study.belt_speeds == (0.7, 1.2, 1.8) and study.comfortable_speed == 1.2
+    gait = load_gait_settings()
+    settings = study.gait_settings(gait)
+    assert settings.step_time_bounds == (0.4, 0.6) != gait.step_time_bounds
+    assert settings.intervals == gait.intervals and settings.bounds == gait.bounds
+
+
+@pytest.mark.parametrize("key, value, named", [
+    ("belt_speeds", [0.7, "fast"], "fast"),
+    ("belt_speeds", [1.2], "[1.2]"),
+    ("belt_speeds", [0.7, 0.7], "[0.7, 0.7]"),
+    ("comfortable_speed", 1.3, "1.3"),
+    ("step_time_bounds", [0.6, 0.4], "[0.6, 0.4]"),
+    ("step_time_bounds", [0.0, 0.4], "[0.0, 0.4]"),
+])
+def test_bad_study_settings_name_the_value(key, value, named):
+    params = dict(default_parameters("study.yaml", "treadgait_study"), **{key: value})
+    with pytest.raises(InputError, match=re.escape(named)) as err:
+        load_study_settings(params)
+    assert key in str(err.value)
+
+
+def test_study_speed_outside_the_gait_limits_is_refused_before_any_solve():
+    params = dict(default_parameters("study.yaml", "treadgait_study"), belt_speeds=[0.7, 1.2, 2.6])
+    with pytest.raises(InputError, match="2.6"):
+        load_study_settings(params).gait_settings(load_gait_settings())
+
+
+def test_study_cli_refuses_a_bad_config_in_one_line(tmp_path):
+    bad = tmp_path / "study.yaml"
+    bad.write_text("treadgait_study:\n  ros__parameters:\n    belt_speeds: [0.7, 1.2]\n"
+                   "    comfortable_speed: 1.8\n    step_time_bounds: [0.4, 0.6]\n")
+    proc = subprocess.run([sys.executable, "-m", "treadgait_ros.cli.main", "study", "--out",
+                           str(tmp_path / "out"), "--config", str(bad)],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode != 0 and "Traceback" not in proc.stderr
+    assert "comfortable_speed 1.8" in proc.stderr
+    assert not (tmp_path / "out").exists()

@@ -5,7 +5,6 @@ rotation matrices, independent of the planar formulas inside the package.
 """
 import dataclasses
 import math
-import time
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -386,16 +385,6 @@ def test_fixed_transforms_can_go_to_tf_static(model):
     welds = [j for j in model.spec.joints if j.kind == "weld"]
     assert len(every) - len(moving) == len(welds)
     assert {t.child for t in moving} <= {t.child for t in every}
-
-
-def test_transforms_are_cheap(repo):
-    gait = load_model(repo / MODELS["gait"])
-    q = rest_configuration(gait)
-    body_transforms(gait, q)
-    start = time.perf_counter()
-    for _ in range(200):
-        body_transforms(gait, q)
-    assert (time.perf_counter() - start) / 200 < 1e-3
 
 
 # --- errors ----------------------------------------------------------------------------------

@@ -9,7 +9,9 @@ from treadgait_ros.models import load_model
 from treadgait_ros.problems.block_motions import load_block_study
 from treadgait_ros.problems.gait_settings import load_gait_settings
 from treadgait_ros.reports.study_report import write_study
+from treadgait_ros.settings import load_parameters
 from treadgait_ros.studies.paper_study import run_study
+from treadgait_ros.studies.study_settings import load_study_settings
 
 
 def add_parser(subparsers) -> None:
@@ -18,18 +20,19 @@ def add_parser(subparsers) -> None:
                               description=__doc__)
     p.add_argument("--out", required=True, type=Path, help="output folder (created)")
     p.add_argument("--mesh", type=int, default=None, help="gait mesh intervals (default config/gait.yaml)")
+    p.add_argument("--config", type=Path, default=None,
+                   help="study settings YAML: belt speeds, step-time bounds (default config/study.yaml)")
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
     """Run the study and write report.md; exit 1 when any solve did not converge."""
-    defaults = load_gait_settings()  # the paper's step-time bounds, to reproduce it
-    settings = defaults.with_overrides(intervals=args.mesh,
-                                       step_time_bounds=defaults.paper_step_time_bounds)
+    study = load_study_settings(load_parameters(args.config, "treadgait_study") if args.config else None)
+    settings = study.gait_settings(load_gait_settings().with_overrides(intervals=args.mesh))
     block_study = load_block_study()
     out = output_dir(args.out)
     block_model, gait_model = load_model(block_study.model_file), load_model(settings.model_file)
-    result = run_study(block_model, block_study, gait_model, settings, print_progress("study"))
+    result = run_study(block_model, block_study, gait_model, settings, study, print_progress("study"))
     report = write_study(block_model, gait_model, settings, result, out)
     print(f"report: {report}")
     runs = [m.measures for m in result.block.values()] + [r.measures for r in result.treadmill.values()]

@@ -24,3 +24,5 @@ treadmill_vs_overground_1_2: # RMSE between speed-matched predictions
 block:
   rmse: {fall: 0.2, rotate: 4.0, translate: 0.04}    # m, deg, m
   fall_peak_vgrf_bw: 8.1
+moco_example:                # settings of Moco's 2D walking example, on which the paper builds
+  step_time_bounds_s: [0.4, 0.6]   # half-cycle duration; the paper's 0.59 s and 0.40 s sit on them

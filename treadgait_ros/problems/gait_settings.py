@@ -23,7 +23,6 @@ class GaitSettings:
     max_iterations: int
     speed_limits: tuple[float, float]
     step_time_bounds: tuple[float, float]
-    paper_step_time_bounds: tuple[float, float]
     effort_exponent: float
     coordinate_weight: float
     activation_weight: float
@@ -52,10 +51,9 @@ class GaitSettings:
         lo, hi = self.speed_limits
         if not (0 <= lo < hi):
             raise InputError(f"speed_limits must satisfy 0 <= lower < upper, got {self.speed_limits}")
-        for name in ("step_time_bounds", "paper_step_time_bounds"):
-            lo, hi = getattr(self, name)
-            if not (0 < lo < hi):
-                raise InputError(f"{name} must satisfy 0 < lower < upper, got {getattr(self, name)}")
+        lo, hi = self.step_time_bounds
+        if not (0 < lo < hi):
+            raise InputError(f"step_time_bounds must satisfy 0 < lower < upper, got {self.step_time_bounds}")
 
     def check_speed(self, speed: float, what: str = "belt speed") -> float:
         """The speed (m/s) if admissible, else InputError naming it and the limits."""
@@ -94,7 +92,6 @@ def load_gait_settings(params: dict | None = None) -> GaitSettings:
             max_iterations=int(params["max_iterations"]),
             speed_limits=tuple(float(v) for v in params["speed_limits"]),
             step_time_bounds=tuple(float(v) for v in params["step_time_bounds"]),
-            paper_step_time_bounds=tuple(float(v) for v in params["paper_step_time_bounds"]),
             effort_exponent=float(params["effort_exponent"]),
             coordinate_weight=float(tracking["coordinate_weight"]),
             activation_weight=float(tracking["activation_weight"]),

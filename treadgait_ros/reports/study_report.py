@@ -14,7 +14,7 @@ from treadgait_ros.io.gait_files import write_gait_result
 from treadgait_ros.plotting.block_figure import block_figure
 from treadgait_ros.plotting.gait_figure import gait_figure
 from treadgait_ros.settings import DATA_DIR
-from treadgait_ros.studies.paper_study import MIDDLE, StudyResult
+from treadgait_ros.studies.paper_study import StudyResult
 
 PAPER = yaml.safe_load((DATA_DIR / "paper_results.yaml").read_text())
 TREND_KEYS = ("step_time_s", "step_length_m", "peak_vgrf_bw", "peak_anterior_grf_bw",
@@ -39,16 +39,19 @@ def write_study(block_model, gait_model, settings, r: StudyResult, out: Path) ->
         block_figure(block_model, motion, out / "block" / name / f"block_{name}.png")
     for speed, res in r.treadmill.items():
         write_gait_result(res, out / f"treadmill_{speed:g}")
-    write_gait_result(r.overground, out / f"overground_{MIDDLE:g}")
-    write_gait_result(r.overground_from_treadmill, out / f"overground_{MIDDLE:g}_from_treadmill")
+    c = r.comfortable
+    write_gait_result(r.overground, out / f"overground_{c:g}")
+    write_gait_result(r.overground_from_treadmill, out / f"overground_{c:g}_from_treadmill")
     gait_figure(gait_model, {f"treadmill {s:g} m/s": res for s, res in r.treadmill.items()},
-                out / "fig4_speeds.png", "Predicted treadmill gait at three belt speeds (cf. paper Fig. 4)")
-    gait_figure(gait_model, {"treadmill 1.2 m/s": r.treadmill[MIDDLE],
-                             "overground 1.2 m/s (own tracking)": r.overground,
-                             "overground 1.2 m/s (from treadmill)": r.overground_from_treadmill},
-                out / "fig5_treadmill_vs_overground.png", "Treadmill vs overground at 1.2 m/s (cf. paper Fig. 5)")
-    gait_figure(gait_model, {"tracked": r.tracking, "predicted": r.treadmill[MIDDLE]},
-                out / "tracked_vs_predicted.png", "Tracked vs predicted, treadmill 1.2 m/s")
+                out / "fig4_speeds.png",
+                f"Predicted treadmill gait at {len(r.treadmill)} belt speeds (cf. paper Fig. 4)")
+    gait_figure(gait_model, {f"treadmill {c:g} m/s": r.treadmill[c],
+                             f"overground {c:g} m/s (own tracking)": r.overground,
+                             f"overground {c:g} m/s (from treadmill)": r.overground_from_treadmill},
+                out / "fig5_treadmill_vs_overground.png",
+                f"Treadmill vs overground at {c:g} m/s (cf. paper Fig. 5)")
+    gait_figure(gait_model, {"tracked": r.tracking, "predicted": r.treadmill[c]},
+                out / "tracked_vs_predicted.png", f"Tracked vs predicted, treadmill {c:g} m/s")
     data = {
         "block": {k: v.measures for k, v in r.block.items()},
         "treadmill": {f"{k:g}": v.measures for k, v in r.treadmill.items()},
@@ -60,7 +63,8 @@ def write_study(block_model, gait_model, settings, r: StudyResult, out: Path) ->
         "comparisons": r.comparisons,
         "settings": {"scheme": settings.scheme, "intervals": settings.intervals,
                      "tolerance": settings.tolerance,
-                     "step_time_bounds": list(settings.step_time_bounds)},
+                     "step_time_bounds": list(settings.step_time_bounds),
+                     "belt_speeds": list(r.treadmill), "comfortable_speed": r.comfortable},
     }
     (out / "study.json").write_text(json.dumps(data, indent=1))
     report = out / "report.md"
@@ -85,22 +89,24 @@ def render(r: StudyResult, settings) -> str:
               "parameters are not given; ours are the gait model's feet).", "",
               "![fall](block/fall/block_fall.png) ![rotate](block/rotate/block_rotate.png) "
               "![translate](block/translate/block_translate.png)", ""]
-    lines += ["## 2. Treadmill gait at three belt speeds (paper Fig. 4)", "",
+    slow, fast = min(r.treadmill), max(r.treadmill)
+    lines += [f"## 2. Treadmill gait at {len(r.treadmill)} belt speeds (paper Fig. 4)", "",
               "| measure | " + " | ".join(f"ours {s:g}" for s in r.treadmill) + " | paper 0.7 | paper 1.8 | "
-              "diff 0.7 | diff 1.8 | trend ours (0.7→1.8) | trend paper |",
+              f"diff 0.7 | diff 1.8 | trend ours ({slow:g}→{fast:g}) | trend paper (0.7→1.8) |",
               "| --- |" + " --- |" * (len(r.treadmill) + 6)]
     for key in TREND_KEYS:
         ours = {s: res.measures[key] for s, res in r.treadmill.items()}
         paper = PAPER["treadmill_by_speed"].get(key, {0.7: None, 1.8: None})
-        trend = "rises" if ours[1.8] > ours[0.7] else "falls"
+        trend = "rises" if ours[fast] > ours[slow] else "falls"
         ptrend = "—" if paper[0.7] is None else ("rises" if paper[1.8] > paper[0.7] else "falls")
         lines.append(f"| {key} | " + " | ".join(_f(v) for v in ours.values()) +
-                     f" | {_f(paper[0.7], 2)} | {_f(paper[1.8], 2)} | {_diff(ours[0.7], paper[0.7])} | "
-                     f"{_diff(ours[1.8], paper[1.8])} | {trend} | {ptrend} |")
+                     f" | {_f(paper[0.7], 2)} | {_f(paper[1.8], 2)} | {_diff(ours.get(0.7), paper[0.7])} | "
+                     f"{_diff(ours.get(1.8), paper[1.8])} | {trend} | {ptrend} |")
     lines += ["", "Hip extension is OpenSim's hip angle (femur to pelvis); thigh extension is the "
               "femur's angle behind the vertical (pelvis tilt plus hip flexion). The reference gait "
               "of Falisse et al. never extends the hip past the pelvis either (its least hip flexion "
-              "is +0.8 deg with the pelvis tilted 15 deg), and Moco's bounds stop the hip at 10 deg of "
+              "is +0.8 deg with the pelvis tilted 15 deg), and our bounds (config/gait.yaml, from Moco's "
+              f"example) stop the hip at {-np.rad2deg(settings.bounds['hip_flexion_r'][0]):.3g} deg of "
               "extension, so the paper's 14.9 deg at 1.8 m/s is most likely a thigh-like angle.", "",
               "Step length is measured between consecutive contralateral heel strikes in the "
               "belt frame; heel-to-heel is the lab-frame distance between the heels at heel strike:",
@@ -112,13 +118,13 @@ def render(r: StudyResult, settings) -> str:
     lines += ["", "The paper's 1.8 m/s pair (0.56 m, 0.40 s) breaks step length = speed × step time "
               f"(1.8 × 0.40 = {1.8 * 0.40:.2f} m); its 0.56 m matches a lab-frame heel-to-heel distance "
               "better than a belt-frame step length.", "", "![speeds](fig4_speeds.png)", ""]
-    lines += ["## 3. Tracked vs predicted, treadmill 1.2 m/s", "",
+    lines += [f"## 3. Tracked vs predicted, treadmill {r.comfortable:g} m/s (paper: 1.2 m/s)", "",
               "| curve | RMSE ours | RMSE paper |", "| --- | --- | --- |"]
     tvp = r.comparisons["tracked_vs_predicted"]
     for curve, key in CURVE_LABELS.items():
         lines.append(f"| {key} | {tvp[curve]:.3f} | {PAPER['tracked_vs_predicted_1_2'][key]} |")
     lines += ["", "![tracked vs predicted](tracked_vs_predicted.png)", ""]
-    lines += ["## 4. Treadmill vs overground, 1.2 m/s (paper Fig. 5)", "",
+    lines += [f"## 4. Treadmill vs overground, {r.comfortable:g} m/s (paper Fig. 5: 1.2 m/s)", "",
               "| quantity | independent solves | frame change (treadmill → ground) | frame change "
               "(ground → belt) | paper |", "| --- | --- | --- | --- | --- |"]
     ind = r.comparisons["treadmill_vs_overground_independent"]
@@ -136,8 +142,9 @@ def render(r: StudyResult, settings) -> str:
     lines += ["## 5. Physics checks", "", "| run | converged | iterations | mean COM speed vs ground (m/s) | "
               "stride-average vGRF (BW) | step length / (speed × step time) |", "| --- | --- | --- | --- | --- | --- |"]
     runs = {f"treadmill {s:g}": res for s, res in r.treadmill.items()}
-    runs.update({"overground 1.2": r.overground, "overground 1.2 from treadmill": r.overground_from_treadmill,
-                 "treadmill 1.2 from overground": r.treadmill_from_overground})
+    c = f"{r.comfortable:g}"
+    runs.update({f"overground {c}": r.overground, f"overground {c} from treadmill": r.overground_from_treadmill,
+                 f"treadmill {c} from overground": r.treadmill_from_overground})
     for label, res in runs.items():
         m = res.measures
         ratio = m["step_length_m"] / (res.surface.speed * m["step_time_s"])
@@ -182,7 +189,7 @@ def trust(r: StudyResult, settings) -> list[str]:
         "- **Speed trends** (section 2) are those of local optima reached by continuation from 1.2 m/s; "
         "another path can reach other optima. We trust the directions that are large compared with "
         "the differences between local optima above, less so small ones.",
-        hip_statement(r),
+        hip_statement(r, settings),
         step_time_statement(r, settings),
         "- **The block** follows rigid-body dynamics with the contact law (tests: static penetration, "
         "belt drag, Newton's law in the vertical); its numbers depend on contact parameters the paper "
@@ -190,19 +197,25 @@ def trust(r: StudyResult, settings) -> list[str]:
     ]
 
 
-def hip_statement(r: StudyResult) -> str:
-    """Peak hip extension across speeds, and why ours cannot reach the paper's 14.9 deg."""
+def hip_statement(r: StudyResult, settings) -> str:
+    """Peak hip extension across speeds, and whether our hip bound admits the paper's peak."""
     peaks = {sp: res.measures["peak_hip_extension_deg"] for sp, res in r.treadmill.items()}
     rises = peaks[max(peaks)] > peaks[min(peaks)]
     listing = ", ".join(f"{v:.1f} deg at {sp:g} m/s" for sp, v in peaks.items())
     tilt = ", ".join(f"{_least(res.stride, 'pelvis_tilt'):.1f} deg at {sp:g} m/s"
                      for sp, res in r.treadmill.items())
+    tilt_lo, tilt_hi = np.rad2deg(settings.bounds["pelvis_tilt"])
+    most_extension = -np.rad2deg(settings.bounds["hip_flexion_r"][0])
+    paper_peak = PAPER["treadmill_by_speed"]["peak_hip_extension_deg"][1.8]
     head = ("- **Hip extension rises with speed, as in the paper, but stays smaller.**" if rises
             else "- **Hip extension does not rise with speed, unlike the paper.**")
+    bound = (f"Our hip bound ({most_extension:.3g} deg of extension) would not admit the paper's "
+             f"{paper_peak} deg, so the paper must have reported another angle or used other "
+             "bounds: we trust the direction, not the paper's magnitude."
+             if most_extension < paper_peak else
+             f"Our hip bound ({most_extension:.3g} deg of extension) admits the paper's {paper_peak} deg.")
     return (f"{head} Ours is OpenSim's hip_flexion (pelvis to femur), negated: {listing}. Least "
-            f"pelvis tilt: {tilt} (bounds [-20, -10] deg from Moco's example). Moco's hip bound "
-            "(-10 deg) would not admit the paper's 14.9 deg, so the paper must have reported another "
-            "angle or used other bounds: we trust the direction, not the paper's magnitude.")
+            f"pelvis tilt: {tilt} (bounds [{tilt_lo:.3g}, {tilt_hi:.3g}] deg, config/gait.yaml). {bound}")
 
 
 def step_time_statement(r: StudyResult, settings) -> str:
@@ -214,7 +227,9 @@ def step_time_statement(r: StudyResult, settings) -> str:
     listing = ", ".join(f"{t:.3f} s at {sp:g} m/s" for sp, t in times.items())
     if not on_bound:
         return (f"- **Step times are predicted, inside their bounds** [{lo:g}, {hi:g}] s: {listing}.")
-    return (f"- **Step time sits on its bound at {', '.join(on_bound)}**: bounds [{lo:g}, {hi:g}] s "
-            f"(Moco's example, which the paper used: its 0.59 s and 0.40 s sit on them too). There "
-            "the cadence is set by the bound, not predicted, and the step length follows from it; "
-            f"we trust those numbers only as the paper's setting reproduced. All step times: {listing}.")
+    papers = [lo, hi] == PAPER["moco_example"]["step_time_bounds_s"]
+    source = " (Moco's example, which the paper used: its 0.59 s and 0.40 s sit on them too)" if papers else ""
+    trusted = "as the paper's setting reproduced" if papers else "as consequences of the bounds"
+    return (f"- **Step time sits on its bound at {', '.join(on_bound)}**: bounds [{lo:g}, {hi:g}] s"
+            f"{source}. There the cadence is set by the bound, not predicted, and the step length "
+            f"follows from it; we trust those numbers only {trusted}. All step times: {listing}.")

@@ -1,6 +1,7 @@
-"""The whole paper in one run: block motions, tracking, treadmill predictions at three belt
-speeds (each warm-started from its neighbour), overground at the middle speed, and the
-comparisons the paper makes, plus the frame-change check the paper could not make.
+"""The whole paper in one run: block motions, tracking, treadmill predictions at the study's
+belt speeds (config/study.yaml; each warm-started from its neighbour, starting at the
+comfortable speed), overground at the comfortable speed, and the comparisons the paper makes,
+plus the frame-change check the paper could not make.
 """
 from __future__ import annotations
 
@@ -11,15 +12,14 @@ from treadgait_ros.problems.block_motions import MOTIONS, BlockStudy, solve_moti
 from treadgait_ros.problems.gait_prediction import GaitPredictor, GaitResult, measure
 from treadgait_ros.problems.gait_problem import Surface
 from treadgait_ros.problems.gait_settings import GaitSettings
-
-SPEEDS = (0.7, 1.2, 1.8)  # m/s, belt speeds of the paper
-MIDDLE = 1.2
+from treadgait_ros.studies.study_settings import StudySettings
 
 
 @dataclass
 class StudyResult:
-    """Everything the report shows."""
+    """Everything the report shows; speeds in m/s."""
 
+    comfortable: float = 0.0                             # the speed of tracking and overground
     block: dict = field(default_factory=dict)            # motion -> MotionResult
     treadmill: dict = field(default_factory=dict)        # speed -> GaitResult
     tracking: GaitResult | None = None                   # the treadmill tracking solution, measured
@@ -34,24 +34,26 @@ def _stage(progress, name):
 
 
 def run_study(block_model, block_study: BlockStudy, gait_model, settings: GaitSettings,
-              progress=None) -> StudyResult:
-    """Run every stage; progress(stage label, IterationInfo) sees every IPOPT iteration."""
-    out = StudyResult()
+              study: StudySettings, progress=None) -> StudyResult:
+    """Run every stage with the gait problems of `settings` (already given the study's
+    step-time bounds); progress(stage label, IterationInfo) sees every IPOPT iteration."""
+    middle = study.comfortable_speed
+    out = StudyResult(comfortable=middle)
     for name in MOTIONS:
         out.block[name] = solve_motion(block_model, block_study.motions[name], block_study,
                                        _stage(progress, f"block {name}"))
     predictor = GaitPredictor(gait_model, settings)
-    mid = predictor.predict(Surface("treadmill", MIDDLE), None, _stage(progress, f"treadmill {MIDDLE}"))
-    out.treadmill[MIDDLE] = mid
-    for speed in sorted((s for s in SPEEDS if s != MIDDLE), key=lambda s: abs(s - MIDDLE)):
+    mid = predictor.predict(Surface("treadmill", middle), None, _stage(progress, f"treadmill {middle:g}"))
+    out.treadmill[middle] = mid
+    for speed in sorted((s for s in study.belt_speeds if s != middle), key=lambda s: abs(s - middle)):
         neighbour = min(out.treadmill, key=lambda s: abs(s - speed))
         out.treadmill[speed] = predictor.predict(Surface("treadmill", speed), out.treadmill[neighbour].half,
-                                                 _stage(progress, f"treadmill {speed}"))
+                                                 _stage(progress, f"treadmill {speed:g}"))
     out.treadmill = dict(sorted(out.treadmill.items()))
     tracking_stride, tracking_outputs, tracking_measures = measure(
         gait_model, settings, mid.tracking, mid.surface)
     out.tracking = GaitResult(mid.surface, mid.tracking, tracking_stride, tracking_outputs, tracking_measures)
-    ground = Surface("overground", MIDDLE)
+    ground = Surface("overground", middle)
     out.overground = predictor.predict(ground, None, _stage(progress, "overground"))
     out.overground_from_treadmill = predictor.predict(ground, mid.half,
                                                       _stage(progress, "overground from treadmill"))
@@ -63,7 +65,7 @@ def run_study(block_model, block_study: BlockStudy, gait_model, settings: GaitSe
 
 def compare(model, r: StudyResult) -> dict:
     """The paper's comparisons (RMSE over the gait cycle; spatiotemporal differences)."""
-    mid = r.treadmill[MIDDLE]
+    mid = r.treadmill[r.comfortable]
 
     def pair(a, b):
         d = curve_rmse(model, a, b)
