@@ -78,8 +78,9 @@ def test_replay_republishes_exact_bytes_at_the_recorded_pace(tmp_path, probe):
                     "-p", "topics:=[/latched,/chatter,/speed,/status,/tf]")
     chatter = probe.subscribe(String, "/chatter")
     try:
+        # /chatter has two subscribers, the recorder and this probe: the replay waits for both
         replayer = replay(tmp_path, str(source), "--start-delay", "0.5",
-                          "--wait-for", "/latched", "/chatter", "/speed", "/status", "/tf")
+                          "--wait-for", "/latched", "/chatter:2", "/speed", "/status", "/tf")
         assert probe.spin_until(lambda: len(chatter) == 20, 15.0), (len(chatter), replayer.output())
         assert replayer.wait(15.0) == 0, replayer.output()
         # a late subscriber still gets the latched message while the replay runs: checked below via the recorder
@@ -138,4 +139,12 @@ def test_replay_of_a_missing_bag_is_one_clear_line(tmp_path):
     replayer = replay(tmp_path, str(tmp_path / "nothing"))
     assert replayer.wait(20.0) == 2
     assert f"bag '{tmp_path / 'nothing'}': no such folder or file" in replayer.output()
+    assert "Traceback" not in replayer.output()
+
+
+def test_replay_refuses_a_bad_subscriber_count_in_one_line(tmp_path):
+    source = make_bag(tmp_path / "source")
+    replayer = replay(tmp_path, str(source), "--wait-for", "/chatter:0")
+    assert replayer.wait(20.0) == 2
+    assert "'/chatter:0' must be /topic or /topic:N with N >= 1" in replayer.output()
     assert "Traceback" not in replayer.output()

@@ -66,6 +66,10 @@ def test_report_says_which_step_times_sit_on_their_bounds(study):
     hip = data["treadmill"]
     rises = hip["1.8"]["peak_hip_extension_deg"] > hip["0.7"]["peak_hip_extension_deg"]
     assert ("- **Hip extension rises with speed" in report) == rises
+    bounds = load_gait_settings().bounds     # deg, as in config/gait.yaml
+    tilt = bounds["pelvis_tilt"]
+    assert f"(bounds [{tilt[0]:.3g}, {tilt[1]:.3g}] deg, config/gait.yaml)" in report
+    assert f"Our hip bound ({-bounds['hip_flexion_r'][0]:.3g} deg of extension)" in report
 
 
 # --- settings (config/study.yaml) ------------------------------------------------------------

@@ -19,7 +19,8 @@ def add_parser(subparsers) -> None:
     parser.add_argument("--start-delay", type=float, default=1.0,
                         help="s to wait before the first message, for subscribers to connect (default 1)")
     parser.add_argument("--wait-for", nargs="+", metavar="TOPIC", default=[],
-                        help="wait (at most 10 s) until these topics have a subscriber, then start")
+                        help="wait (at most 10 s) until these topics have a subscriber (TOPIC:N: N "
+                             "subscribers), then start")
     parser.set_defaults(func=run)
 
 

@@ -2,7 +2,8 @@
 
 Each topic gets a publisher of its recorded type with a QoS matching the recorded publishers'
 (so /robot_description stays transient local), all made before the first message. Publishing
-starts `start_delay` s after the `wait_for` topics have subscribers; `rate` scales the pace;
+starts `start_delay` s after the `wait_for` topics have subscribers (`/topic:N`: N of them);
+`rate` scales the pace;
 the node exits after the last message (or loops).
 """
 from __future__ import annotations
@@ -22,6 +23,17 @@ from treadgait_ros.recording.reader import BagReader
 TICK = 0.005  # s, period of the publishing timer
 
 
+def _subscriber_counts(entries) -> dict[str, int]:
+    """`/topic` or `/topic:N` entries -> {topic: subscribers needed (1 by default)}."""
+    counts = {}
+    for entry in entries:
+        topic, colon, n = entry.partition(":")
+        if colon and not (n.isdigit() and int(n) >= 1):
+            raise InputError(f"parameter 'wait_for': '{entry}' must be /topic or /topic:N with N >= 1")
+        counts[topic] = int(n) if colon else 1
+    return counts
+
+
 class ReplayNode(Node):
     """Publishes the messages of `bag` whose topic is in `topics` (all if empty)."""
 
@@ -33,8 +45,9 @@ class ReplayNode(Node):
         self.only = set(declare(self, "topics", Parameter.Type.STRING_ARRAY, "topics to replay; unset: all")
                         or [])
         self.delay = declare(self, "start_delay", 1.0, "s to wait before the first message (for discovery)")
-        self.wait_for = list(declare(self, "wait_for", Parameter.Type.STRING_ARRAY,
-                                     "topics that must have a subscriber before the first message") or [])
+        self.wait_for = _subscriber_counts(declare(
+            self, "wait_for", Parameter.Type.STRING_ARRAY,
+            "topics that must have a subscriber (/topic:N: N) before the first message") or [])
         self.wait_timeout = declare(self, "wait_timeout", 10.0, "s to wait for those subscribers at most")
         if not self.rate > 0:
             raise InputError(f"parameter 'rate' must be > 0, got {self.rate}")
@@ -58,14 +71,14 @@ class ReplayNode(Node):
         self.start, self.first_ns = start, self.next.log_time_ns
 
     def _ready(self, now: float) -> bool:
-        """True once every `wait_for` topic has a subscriber (or the wait timed out)."""
-        missing = [t for t in self.wait_for if self.publishers_by_topic.get(t) is None
-                   or self.publishers_by_topic[t].get_subscription_count() == 0]
+        """True once every `wait_for` topic has its subscribers (or the wait timed out)."""
+        missing = [t for t, n in self.wait_for.items() if self.publishers_by_topic.get(t) is None
+                   or self.publishers_by_topic[t].get_subscription_count() < n]
         if missing and now - self.waiting_since < self.wait_timeout:
             return False
         if missing:
             self.get_logger().warning(f"no subscriber after {self.wait_timeout:.1f} s on {', '.join(missing)}; replaying")
-        self.wait_for = []
+        self.wait_for = {}
         return True
 
     def _tick(self) -> None:

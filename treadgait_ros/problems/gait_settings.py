@@ -12,7 +12,8 @@ from treadgait_ros.settings import DATA_DIR, default_parameters
 
 @dataclass(frozen=True)
 class GaitSettings:
-    """Angles in the YAML are deg; here bounds are SI (rad or m)."""
+    """Units as in config/gait.yaml: speeds m/s, times s; `bounds` maps a coordinate to
+    (lower, upper) in deg (rotational) or m (translational), converted where problems are built."""
 
     model_file: Path
     reference_file: Path

@@ -106,7 +106,7 @@ def render(r: StudyResult, settings) -> str:
               "femur's angle behind the vertical (pelvis tilt plus hip flexion). The reference gait "
               "of Falisse et al. never extends the hip past the pelvis either (its least hip flexion "
               "is +0.8 deg with the pelvis tilted 15 deg), and our bounds (config/gait.yaml, from Moco's "
-              f"example) stop the hip at {-np.rad2deg(settings.bounds['hip_flexion_r'][0]):.3g} deg of "
+              f"example) stop the hip at {_most_hip_extension(settings):.3g} deg of "
               "extension, so the paper's 14.9 deg at 1.8 m/s is most likely a thigh-like angle.", "",
               "Step length is measured between consecutive contralateral heel strikes in the "
               "belt frame; heel-to-heel is the lab-frame distance between the heels at heel strike:",
@@ -152,6 +152,11 @@ def render(r: StudyResult, settings) -> str:
                      f"{m['mean_vgrf_bw']:.4f} | {ratio:.4f} |")
     lines += ["", "## 6. What we trust, and why", ""] + trust(r, settings) + [""]
     return "\n".join(lines) + "\n"
+
+
+def _most_hip_extension(settings) -> float:
+    """The most hip extension (deg) the gait bounds admit: minus hip_flexion's lower bound."""
+    return -settings.bounds["hip_flexion_r"][0]
 
 
 def _least(stride, coordinate: str) -> float:
@@ -204,8 +209,8 @@ def hip_statement(r: StudyResult, settings) -> str:
     listing = ", ".join(f"{v:.1f} deg at {sp:g} m/s" for sp, v in peaks.items())
     tilt = ", ".join(f"{_least(res.stride, 'pelvis_tilt'):.1f} deg at {sp:g} m/s"
                      for sp, res in r.treadmill.items())
-    tilt_lo, tilt_hi = np.rad2deg(settings.bounds["pelvis_tilt"])
-    most_extension = -np.rad2deg(settings.bounds["hip_flexion_r"][0])
+    tilt_lo, tilt_hi = settings.bounds["pelvis_tilt"]
+    most_extension = _most_hip_extension(settings)
     paper_peak = PAPER["treadmill_by_speed"]["peak_hip_extension_deg"][1.8]
     head = ("- **Hip extension rises with speed, as in the paper, but stays smaller.**" if rises
             else "- **Hip extension does not rise with speed, unlike the paper.**")
