@@ -133,6 +133,7 @@ def main(request_path: str, result_path: str) -> int:
     req = json.loads(Path(request_path).read_text())
     out_dir = Path(req["out_dir"])
     out_dir.mkdir(parents=True, exist_ok=True)
+    osim.Logger.removeFileSink()            # Moco's log is this process's output (WORK/moco.log)
     start = time.perf_counter()
     study, solver, names = build_study(req)
     guess = write_guess(solver, names, req["guess"], out_dir / "moco_guess.sto")

@@ -154,6 +154,7 @@ def test_cli_predict_from_a_guess(tmp_path, runs):
 
 OPENSIM_READS = """
 import sys, opensim
+opensim.Logger.removeFileSink()   # no opensim.log beside the bundled model
 model = opensim.Model(sys.argv[1]); model.initSystem()
 states = opensim.TimeSeriesTable(sys.argv[2])
 traj = opensim.StatesTrajectory.createFromStatesTable(model, states, True, True)

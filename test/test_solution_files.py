@@ -6,6 +6,7 @@ from treadgait_ros.collocation import Solution
 from treadgait_ros.errors import InputError
 from treadgait_ros.io.solution_files import read_solution, write_solution
 from treadgait_ros.io.sto import read_sto, write_sto
+from treadgait_ros.settings import DATA_DIR
 
 
 def make_solution():
@@ -41,8 +42,8 @@ def test_csv_round_trips_series(tmp_path):
     assert set(back.controls) == {"u"}
 
 
-def test_reads_opensim_reference_file(shared):
-    table = read_sto(shared / "reference/moco2d/referenceCoordinates.sto")
+def test_reads_opensim_reference_file():
+    table = read_sto(DATA_DIR / "moco2d" / "referenceCoordinates.sto")
     assert table.time.size == 50 and len(table.columns) == 10
     assert table.time[-1] == pytest.approx(0.47008941, abs=1e-9)
     assert "/jointset/groundPelvis/pelvis_tx/value" in table.columns
@@ -64,3 +65,8 @@ def test_malformed_files_name_the_problem(tmp_path):
         read_solution(tmp_path / "missing.json")
     with pytest.raises(InputError, match=".txt"):
         write_solution(make_solution(), tmp_path / "s.txt")
+
+
+def test_bundled_reference_files_are_the_shared_originals(shared):
+    for name in ("2D_gait.osim", "referenceCoordinates.sto", "referenceGRF.sto", "referenceGRF.xml"):
+        assert (DATA_DIR / "moco2d" / name).read_bytes() == (shared / "reference/moco2d" / name).read_bytes(), name

@@ -78,6 +78,7 @@ def _set_state(model, state, coords, q, qd):
 
 def run(settings, arrays):
     osim.Logger.setLevelString("error")
+    osim.Logger.removeFileSink()  # else opensim.log lands beside the model (OpenSim loads from its folder)
     model = osim.Model(settings["model"])
     _apply_edits(model, settings.get("edits", {}))
     state = model.initSystem()
