@@ -147,8 +147,13 @@ def test_worker_coalesces_commands_warm_starts_caches_and_stops(tmp_path, solved
     settings, _, result = solved
     cache = SolutionCache(tmp_path, settings)
     fake = FakePredictor(result)
-    plans, failures = [], []
-    worker = SolveWorker(fake, cache, plans.append, lambda s, m: failures.append((s, m)))
+    plans, failures, states = [], [], []
+
+    def on_plan(plan):                  # the worker says it is done solving before the gait plays
+        states.append(worker.progress.state)
+        plans.append(plan)
+
+    worker = SolveWorker(fake, cache, on_plan, lambda s, m: failures.append((s, m)))
     worker.start()
     try:
         worker.request(1.1)
@@ -160,6 +165,7 @@ def test_worker_coalesces_commands_warm_starts_caches_and_stops(tmp_path, solved
         assert wait_for(lambda: len(plans) == 3)
         assert fake.asked == [("tracking", 1.1), (1.1, True), (0.9, True), (1.4, True)]  # tracking only when uncached
         assert [p.speed for p in plans] == [1.1, 0.9, 1.4] and cache.speeds() == [0.9, 1.1, 1.4]
+        assert states == ["idle"] * 3
         assert failures == [] and wait_for(lambda: worker.progress.state == "idle")
         fake.release.clear()
         worker.request(1.7)
@@ -176,12 +182,12 @@ def test_worker_reports_failures_and_keeps_going(tmp_path, solved):
     fake.release.set()
     failures = []
     worker = SolveWorker(fake, SolutionCache(tmp_path, settings), lambda p: None,
-                         lambda s, m: failures.append((s, m)))
+                         lambda s, m: failures.append((s, m, worker.progress.state)))
     worker.start()
     try:
         worker.request(1.2)
         assert wait_for(lambda: len(failures) == 1)
-        assert "did not converge" in failures[0][1]
+        assert "did not converge" in failures[0][1] and failures[0][2] == "idle"
         worker.request(1.3)
         assert wait_for(lambda: len(failures) == 2)
     finally:

@@ -293,8 +293,8 @@ class PlannerNode(Node):
 
     def _status(self) -> None:
         """DiagnosticArray: OK idle, WARN solving or waiting, ERROR after a failed solve."""
-        p = self.worker.progress
-        playing = self.playback.speed
+        playing = self.playback.speed   # read first: the worker is idle before a new gait plays,
+        p = self.worker.progress        # so "solving" is never paired with the gait it produced
         if p.state == "solving":
             text = f"solving {p.speed:.3f} m/s: {p.stage} iteration {p.iteration}, {p.elapsed_s:.1f} s"
         elif p.state == "waiting":

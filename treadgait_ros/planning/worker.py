@@ -114,12 +114,15 @@ class SolveWorker:
     def _run(self) -> None:
         while (speed := self._next()) is not None:
             try:
-                plan = self._solve(speed)
+                plan, error = self._solve(speed), None
             except TreadgaitError as err:
-                self.on_failure(speed, str(err))
-                continue
+                plan, error = None, str(err)
             except Exception as err:  # noqa: BLE001 - a solver fault must not end the planner
-                self.on_failure(speed, f"{type(err).__name__}: {err}")
+                plan, error = None, f"{type(err).__name__}: {err}"
+            with self._lock:   # the solve is over before its gait plays or its failure is told
+                self._set(Progress())
+            if error is not None:
+                self.on_failure(speed, error)
                 continue
             if self._stopping:
                 return
