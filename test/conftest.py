@@ -16,15 +16,16 @@ from treadgait_ros.problems.gait_settings import load_gait_settings
 REPO = Path(__file__).resolve().parents[1]
 COARSE_INTERVALS = 8
 COARSE_SPEED = 1.0   # m/s, treadmill
+COARSE_GROUP = "coarse_gait"   # the xdist group of the files below
 COARSE_GAIT_FILES = {"test_gait.py", "test_planner.py", "test_planner_cache.py", "test_bag_validate.py"}
 
 
-LONGEST_FIRST = ("coarse_gait", "test_study.py", "test_colcon_build.py")  # minutes each; the rest, seconds
+LONGEST_FIRST = (COARSE_GROUP, "test_study.py", "test_colcon_build.py")  # minutes each; the rest, seconds
 
 
 def _group(item) -> str:
     name = item.path.name
-    return "coarse_gait" if name in COARSE_GAIT_FILES else name
+    return COARSE_GROUP if name in COARSE_GAIT_FILES else name
 
 
 def pytest_collection_modifyitems(config, items):

@@ -22,7 +22,6 @@ from treadgait_ros.problems.gait_structure import gait_structure
 from treadgait_ros.problems.naming import activation_path, speed_path, value_path
 
 SETTINGS = load_gait_settings().with_overrides(intervals=COARSE_INTERVALS)
-MESH = COARSE_INTERVALS
 BASE = f"treadmill {COARSE_SPEED:g}"          # conftest's coarse gait, predicted from tracking
 GROUND = f"overground {COARSE_SPEED:g}"
 
@@ -67,10 +66,8 @@ def _scheme_average(time, values):
     """Time average of samples on a stride's collocation grid, by the scheme's own quadrature
     (the integral the defect equations impose, exact for the discrete solution)."""
     scheme = make_scheme(SETTINGS.scheme)
-    m = len(scheme.tau) - 1
-    total = sum((time[i + m] - time[i]) * values[i:i + m + 1] @ scheme.weights
-                for i in range(0, len(time) - 1, m))
-    return total / (time[-1] - time[0])
+    weights = scheme.quadrature(np.diff(time[::len(scheme.tau) - 1]))
+    return weights @ values / (time[-1] - time[0])
 
 
 def test_stride_average_vertical_grf_is_body_weight(model, runs):
@@ -133,7 +130,7 @@ def _cli(*args, timeout=600):
 def test_cli_predict_from_a_guess(tmp_path, runs):
     guess = write_solution(runs[BASE].half, tmp_path / "guess.json")
     out = tmp_path / "p13"
-    proc = _cli("--belt-speed", "1.3", "--mesh", str(MESH), "--guess", str(guess), "--out", str(out), "--json")
+    proc = _cli("--belt-speed", "1.3", "--mesh", str(COARSE_INTERVALS), "--guess", str(guess), "--out", str(out), "--json")
     assert proc.returncode == 0, proc.stderr
     m = json.loads(proc.stdout)
     for key in ("converged", "iterations", "solve_time_s", "objective", "step_time_s", "step_length_m",
@@ -190,7 +187,7 @@ def test_cli_reports_a_solve_that_does_not_converge(tmp_path, repo, runs):
         "reference_file: moco2d/referenceCoordinates.sto", f"reference_file: {SETTINGS.reference_file}"))
     guess = write_solution(runs["treadmill 0.7"].half, tmp_path / "guess.json")
     out = tmp_path / "fail"
-    proc = _cli("--belt-speed", "1.6", "--mesh", str(MESH), "--guess", str(guess), "--config", str(config),
+    proc = _cli("--belt-speed", "1.6", "--mesh", str(COARSE_INTERVALS), "--guess", str(guess), "--config", str(config),
                 "--out", str(out), "--json")
     assert proc.returncode == 1
     m = json.loads(proc.stdout)

@@ -38,6 +38,16 @@ class Scheme:
     order: int
     control_points: tuple[int, ...]
 
+    def quadrature(self, h) -> np.ndarray:
+        """Weights of the grid points of consecutive intervals of lengths h (shared end points
+        counted once): the integral of g over the grid is weights @ g."""
+        h = np.asarray(h, dtype=float)
+        m = len(self.tau) - 1
+        out = np.zeros(len(h) * m + 1)
+        for k, hk in enumerate(h):
+            out[k * m:(k + 1) * m + 1] += hk * self.weights
+        return out
+
 
 def trapezoidal() -> Scheme:
     """Trapezoidal rule: second order."""

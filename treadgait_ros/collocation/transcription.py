@@ -191,9 +191,7 @@ class Transcription:
             weights = ca.DM(_lagrange_at(nodes, 0.0))
             u_first = ca.mtimes(U[:, list(self.scheme.control_points)], weights)
             add((U[:, 0] - u_first) / ca.DM(sc["U"]), 0.0, 0.0, "initial control")
-        quad = np.zeros(n)
-        for k, hk in enumerate(self.h):
-            quad[k * m:(k + 1) * m + 1] += hk * self.scheme.weights
+        quad = self.scheme.quadrature(self.h)
         self.quadrature = quad
         integrals = tf * ca.mtimes(INTEG, ca.DM(quad)) if INTEG.numel() else ca.MX(0, 1)
         bnd = self._boundary_function()

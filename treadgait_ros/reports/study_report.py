@@ -107,7 +107,8 @@ def render(r: StudyResult, settings) -> str:
               "of Falisse et al. never extends the hip past the pelvis either (its least hip flexion "
               "is +0.8 deg with the pelvis tilted 15 deg), and our bounds (config/gait.yaml, from Moco's "
               f"example) stop the hip at {_most_hip_extension(settings):.3g} deg of "
-              "extension, so the paper's 14.9 deg at 1.8 m/s is most likely a thigh-like angle.", "",
+              f"extension, so the paper's {PAPER['treadmill_by_speed']['peak_hip_extension_deg'][1.8]} deg "
+              "at 1.8 m/s is most likely a thigh-like angle.", "",
               "Step length is measured between consecutive contralateral heel strikes in the "
               "belt frame; heel-to-heel is the lab-frame distance between the heels at heel strike:",
               "", "| speed | step length (belt frame) | speed × step time | heel-to-heel (lab) |",
