@@ -205,3 +205,55 @@ def test_bad_input_names_the_value():
     ocp.add_states(["z"])
     with pytest.raises(InputError, match="without dynamics"):
         Transcription(ocp, Method())
+
+
+def coupled_problem():
+    """Free final time, a parameter, implicit dynamics, a path constraint, and costs that are
+    nonlinear in the integrals, the parameter and tf: every coupling the separable NLP handles."""
+    ocp = OptimalControlProblem("coupled")
+    x, v = ca.vertsplit(ocp.add_states(["x", "v"], -5, 5, initial=[0.0, 0.0], final=[1.0, 0.0]))
+    u = ocp.add_controls(["u"], -20, 20)
+    d = ocp.add_parameters(["d"], 0.5, 2.0, guess=1.0)
+    ocp.set_final_time(lower=0.5, upper=3.0, guess=1.0)
+    ocp.set_der(x, v)
+    ocp.add_implicit_dynamics(ocp.der(v) - u + 0.1 * ca.sin(x) * d)
+    ocp.add_path_constraint(v * d, -2.0, 2.0, "speed")
+    effort = ocp.integral(u ** 2 + ocp.t * x ** 2, "effort")
+    travel = ocp.integral(v * ca.cos(x), "travel")
+    ocp.add_cost(effort / (d * ocp.tf) + 0.3 * travel ** 2 + effort * travel, "coupled")
+    ocp.add_cost(ocp.at_tf(u) ** 2 * d + (d - 1.2) ** 2, "ends")
+    return ocp
+
+
+@pytest.mark.parametrize("scheme", ["hermite-simpson", "radau"])
+def test_separable_derivatives_equal_those_of_the_whole_nlp(scheme):
+    """The assembled Jacobian, Hessian of the Lagrangian and gradient equal CasADi's AD of
+    the whole NLP expression at random points and multipliers."""
+    tr = Transcription(coupled_problem(), Method(scheme, 4), threads=2)
+    nlp, w = tr.nlp, tr.nlp.w
+    rng = np.random.default_rng(3)
+    jac = ca.Function("j", [w], [ca.jacobian(nlp.g, w)])
+    for _ in range(3):
+        w0, lam, sigma = rng.standard_normal(nlp.nw), rng.standard_normal(nlp.ng), rng.random()
+        lag = sigma * nlp.f + ca.dot(ca.DM(lam), nlp.g)
+        hess = ca.Function("h", [w], [ca.triu(ca.hessian(lag, w)[0])])
+        grad = ca.Function("gf", [w], [ca.gradient(nlp.f, w)])
+        _, J = nlp.jac_g(w0, [])
+        np.testing.assert_allclose(ca.densify(J), ca.densify(jac(w0)), rtol=1e-12, atol=1e-12)
+        H = nlp.hess_lag(w0, [], sigma, lam)
+        np.testing.assert_allclose(ca.densify(H), ca.densify(hess(w0)), rtol=1e-11, atol=1e-11)
+        _, gf = nlp.grad_f(w0, [])
+        np.testing.assert_allclose(gf, grad(w0), rtol=1e-12, atol=1e-12)
+
+
+def test_separable_solve_equals_whole_nlp_solve():
+    """IPOPT with the assembled derivatives takes the same path as with CasADi's own."""
+    tr = Transcription(coupled_problem(), Method("radau", 6))
+    sol = require_success(solve(coupled_problem(), Method("radau", 6)))
+    nlp = tr.nlp
+    ref = ca.nlpsol("ref", "ipopt", {"x": nlp.w, "f": nlp.f, "g": nlp.g},
+                    {"ipopt": {"print_level": 0, "tol": 1e-8, "sb": "yes"}, "print_time": False})
+    out = ref(x0=tr.initial_guess(None), lbx=tr.lbw, ubx=tr.ubw, lbg=tr.lbg, ubg=tr.ubg)
+    assert ref.stats()["success"]
+    assert sol.iterations == ref.stats()["iter_count"]
+    assert sol.objective == pytest.approx(float(out["f"]), rel=1e-9)

@@ -33,15 +33,15 @@ class IterationInfo:
 @dataclass(frozen=True)
 class SolverOptions:
     """IPOPT settings: tolerance, iteration limit, linear solver, IPOPT's own print level
-    (0 = silent), expand (evaluate the NLP as one SX graph: faster derivatives), warm_start
-    (reuse a guess's multipliers when it comes from the same NLP layout) and any further
-    IPOPT options by name."""
+    (0 = silent), warm_start (reuse a guess's multipliers when it comes from the same NLP
+    layout) and any further IPOPT options by name. Derivatives always come from the
+    transcription's separable NLP (exact Hessian unless `extra` asks IPOPT for
+    hessian_approximation limited-memory)."""
 
     tol: float = 1e-8
     max_iter: int = 3000
     linear_solver: str = "mumps"
     print_level: int = 0
-    expand: bool = True
     warm_start: bool = True
     extra: dict = field(default_factory=dict)
 
@@ -127,8 +127,7 @@ class _IterationCallback(ca.Callback):
 
 
 def _solver(tr: Transcription, options: SolverOptions, warm: bool):
-    """The IPOPT solver of a transcription for these options, built once and kept with it
-    (building expands the NLP to SX and is the slow part of a first solve)."""
+    """The IPOPT solver of a transcription for these options, built once and kept with it."""
     key = (repr(options), warm)
     if key not in tr.solvers:
         callback = _IterationCallback(tr.w.numel(), tr.g.numel(), tr.lbg, tr.ubg)
@@ -136,7 +135,7 @@ def _solver(tr: Transcription, options: SolverOptions, warm: bool):
         if warm:
             ipopt.update(WARM_START)
         opts = {"ipopt": ipopt, "print_time": False, "error_on_fail": False,
-                "expand": options.expand, "iteration_callback": callback}
+                "iteration_callback": callback, **tr.nlp.solver_options()}
         nlp = {"x": tr.w, "f": tr.objective, "g": tr.g}
         name = "solver_" + "_".join(re.findall(r"[A-Za-z0-9]+", tr.ocp.name))
         tr.solvers[key] = (ca.nlpsol(name, "ipopt", nlp, opts), callback)

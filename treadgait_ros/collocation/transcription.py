@@ -3,8 +3,9 @@
 All points of the mesh hold states and controls (Hermite–Simpson: nodes and midpoints;
 Radau: interval starts and collocation points). One CasADi function of a single point
 (dynamics, residuals, path constraints, integrands) is mapped over all points; the defect
-equations of the scheme (treadgait_ros.collocation.schemes) tie neighbouring points.
-NLP unknowns are scaled: w = value / scale.
+equations of the scheme (treadgait_ros.collocation.schemes) tie neighbouring points. The NLP
+is separable, so its derivatives come from one point's and the boundary's
+(treadgait_ros.collocation.separable). NLP unknowns are scaled: w = value / scale.
 """
 from __future__ import annotations
 
@@ -13,9 +14,11 @@ from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
+import scipy.sparse as sp
 
 from treadgait_ros.collocation.problem import OptimalControlProblem
 from treadgait_ros.collocation.schemes import Scheme, make_scheme
+from treadgait_ros.collocation.separable import SeparableNLP, default_threads
 from treadgait_ros.collocation.solution import Solution, der_name
 from treadgait_ros.errors import InputError
 
@@ -55,8 +58,9 @@ def _lagrange_at(nodes: np.ndarray, x: float) -> np.ndarray:
 class Transcription:
     """The NLP of one problem on one mesh; builds once, solves many times."""
 
-    def __init__(self, ocp: OptimalControlProblem, method: Method):
+    def __init__(self, ocp: OptimalControlProblem, method: Method, threads: int | None = None):
         ocp.check()
+        self.threads = default_threads() if threads is None else int(threads)
         self.ocp, self.method = ocp, method
         self.scheme: Scheme = make_scheme(method.scheme)
         self.h = method.interval_fractions()
@@ -89,12 +93,11 @@ class Transcription:
         return offsets, start
 
     def _unpack(self, w):
-        """Split the NLP vector (MX or numpy) into scaled blocks, column-major (rows, cols)."""
+        """Split the NLP vector (numpy) into scaled blocks, column-major (rows, cols)."""
         out = {}
         for name, (start, rows, cols) in self.offsets.items():
             chunk = w[start:start + rows * cols]
-            out[name] = ca.reshape(chunk, rows, cols) if isinstance(w, ca.MX) else \
-                np.asarray(chunk).reshape((cols, rows)).T
+            out[name] = np.asarray(chunk).reshape((cols, rows)).T
         return out
 
     def _scales(self):
@@ -146,70 +149,139 @@ class Transcription:
                 f"directly; wrap it in at_t0(), at_tf() or integral() ({err})"
             ) from None
 
+    def _index(self, block: str, row, col=0):
+        """NLP indices of block entries (row, col); broadcasts."""
+        start, rows, _ = self.offsets[block]
+        return start + np.asarray(row) + rows * np.asarray(col)
+
+    def _separable_functions(self, sc: dict) -> tuple[ca.Function, ca.Function]:
+        """phi(z, tau) of one point and beta(z_b, integrals) of the boundary, on scaled
+        unknowns: z = (x, u, xd, p, tf) of the point, z_b = (x, u at t0; x, u at tf; p, tf).
+        phi's outputs: tf * f / x_scale, residuals, path constraints, tf * integrands."""
+        ocp, point, bnd = self.ocp, self._point_function(), self._boundary_function()
+        nx, nu, nxd, npar = len(self.states), len(self.controls), len(self.implicit), len(self.params)
+        ntf = 1 if ocp.free_final_time else 0
+        z = ca.SX.sym("z", nx + nu + nxd + npar + ntf)
+        tau = ca.SX.sym("tau")
+        x, u, xd, p, tfs = ca.vertsplit(z, np.cumsum([0, nx, nu, nxd, npar, ntf]).tolist())
+        tf = tfs[0] * sc["TF"][0] if ntf else ca.SX(ocp.tf_bounds[0])
+        x, u, xd, p = (ca.diag(ca.DM(sc[k])) @ v if v.numel() else v
+                       for k, v in (("X", x), ("U", u), ("XD", xd), ("P", p)))
+        f, res, path, integ = point(x, u, xd, p, tf * tau, tf)
+        y = ca.vertcat(tf * f / ca.DM(sc["X"]) if nx else f, res, path, tf * integ)
+        phi = ca.Function("phi", [z, tau], [y])
+        zb = ca.SX.sym("zb", 2 * (nx + nu) + npar + ntf)
+        ints = ca.SX.sym("integrals", len(ocp._integrals))
+        b0, bf, p, tfs = ca.vertsplit(zb, np.cumsum([0, nx + nu, nx + nu, npar, ntf]).tolist())
+        xu_scale = ca.DM(np.concatenate([sc["X"], sc["U"]]))
+        tf = tfs[0] * sc["TF"][0] if ntf else ca.SX(ocp.tf_bounds[0])
+        g, costs = bnd(b0 * xu_scale, bf * xu_scale, ca.DM(sc["P"]) * p if npar else p, tf, ints)
+        return phi, ca.Function("beta", [zb, ints], [g, costs])
+
     def _build(self) -> None:
         ocp, n, m = self.ocp, self.n_points, self.points_per_interval
         self.offsets, nw = self._layout()
-        self.w = ca.MX.sym("w", nw)
         sc = self._scales()
-        blk = self._unpack(self.w)
-        X, U, XD, P = (ca.mtimes(ca.diag(ca.DM(sc[k])), blk[k]) if sc[k].size else blk[k]
-                       for k in ("X", "U", "XD", "P"))
-        tf = blk["TF"][0] * sc["TF"][0] if ocp.free_final_time else ca.MX(ocp.tf_bounds[0])
-        T = tf * ca.DM(self.tau).T
-        self.point = self._point_function()
-        F, RES, PATH, INTEG = self.point.map(n)(X, U, XD, ca.repmat(P, 1, n), T, ca.repmat(tf, 1, n))
+        self.scales = sc
+        nx, nu = len(self.states), len(self.controls)
+        nres = sum(r.numel() for r in ocp.implicit_residuals)
+        npath = sum(c.expr.numel() for c in ocp.path_constraints)
+        nint = len(ocp._integrals)
+        ny = nx + nres + npath + nint
+        cols = np.arange(n)
+        Z = np.vstack([self._index(b, r, cols) for b in ("X", "U", "XD")
+                       for r in range(self.offsets[b][1])]
+                      + [np.full(n, self._index(b, r)) for b in ("P", "TF")
+                         for r in range(self.offsets[b][1])]).reshape(-1, n)
+        zb = np.concatenate([self._index("X", np.arange(nx), 0), self._index("U", np.arange(nu), 0),
+                             self._index("X", np.arange(nx), n - 1),
+                             self._index("U", np.arange(nu), n - 1),
+                             self._index("P", np.arange(self.offsets["P"][1])),
+                             self._index("TF", np.arange(self.offsets["TF"][1]))]).astype(np.int64)
 
-        g, lbg, ubg, self.g_names = [], [], [], []
+        rows_w, cols_w, vals_w, rows_y, cols_y, vals_y, rows_b, cols_b = ([] for _ in range(8))
+        lbg, ubg, self.g_names = [], [], []
+        count = [0]
 
-        def add(expr, lo, hi, name):
-            expr = ca.vec(expr)
-            g.append(expr)
-            k = expr.numel()
-            lbg.append(np.broadcast_to(lo, (k,)) if np.ndim(lo) == 0 else np.asarray(lo))
-            ubg.append(np.broadcast_to(hi, (k,)) if np.ndim(hi) == 0 else np.asarray(hi))
+        def add(k, lo, hi, name):
+            lbg.append(np.broadcast_to(lo, (k,)).astype(float))
+            ubg.append(np.broadcast_to(hi, (k,)).astype(float))
             self.g_names.append((name, k))
+            count[0] += k
+            return count[0] - k
 
-        A, B = ca.DM(self.scheme.A), ca.DM(self.scheme.B)
-        inv_scale = ca.diag(ca.DM(1.0 / sc["X"])) if self.states else None
-        defects = []
-        for k, hk in enumerate(self.h):
-            cols = slice(k * m, (k + 1) * m + 1)
-            d = ca.mtimes(X[:, cols], A.T) - (hk * tf) * ca.mtimes(F[:, cols], B.T)
-            defects.append(ca.mtimes(inv_scale, d))
-        if self.states:
-            add(ca.horzcat(*defects), 0.0, 0.0, "defects")
-        if RES.numel():
-            add(RES, 0.0, 0.0, "implicit dynamics")
-        if PATH.numel():
-            lo = np.concatenate([c.lower for c in ocp.path_constraints])
-            hi = np.concatenate([c.upper for c in ocp.path_constraints])
-            add(PATH, np.tile(lo, n), np.tile(hi, n), "path constraints")
+        A, B = self.scheme.A, self.scheme.B
+        ndef = A.shape[0]
+        if nx:  # defects: W_X A^T - h tf F B^T / x_scale, interval by interval, column-major
+            r0 = add(len(self.h) * ndef * nx, 0.0, 0.0, "defects")
+            s = np.arange(nx)
+            for k, hk in enumerate(self.h):
+                for j in range(ndef):
+                    row = r0 + k * ndef * nx + j * nx + s
+                    for l in range(m + 1):
+                        i = k * m + l
+                        if A[j, l]:
+                            rows_w.append(row); cols_w.append(self._index("X", s, i))
+                            vals_w.append(np.full(nx, A[j, l]))
+                        if B[j, l]:
+                            rows_y.append(row); cols_y.append(i * ny + s)
+                            vals_y.append(np.full(nx, -hk * B[j, l]))
+        for offset, k, what in ((nx, nres, "implicit dynamics"), (nx + nres, npath, "path constraints")):
+            if not k:
+                continue
+            if what == "path constraints":
+                lo = np.tile(np.concatenate([c.lower for c in ocp.path_constraints]), n)
+                hi = np.tile(np.concatenate([c.upper for c in ocp.path_constraints]), n)
+            else:
+                lo = hi = 0.0
+            r0 = add(n * k, lo, hi, what)
+            rows_y.append(r0 + np.arange(n * k))
+            cols_y.append((np.arange(n)[:, None] * ny + offset + np.arange(k)[None, :]).ravel())
+            vals_y.append(np.ones(n * k))
         missing = [i for i in range(m + 1) if i not in self.scheme.control_points]
-        if self.controls and 0 in missing:
+        if nu and 0 in missing:
             # The first control is unseen by the dynamics: extrapolate the first interval's.
-            nodes = self.scheme.tau[list(self.scheme.control_points)]
-            weights = ca.DM(_lagrange_at(nodes, 0.0))
-            u_first = ca.mtimes(U[:, list(self.scheme.control_points)], weights)
-            add((U[:, 0] - u_first) / ca.DM(sc["U"]), 0.0, 0.0, "initial control")
+            cp = list(self.scheme.control_points)
+            weights = _lagrange_at(self.scheme.tau[cp], 0.0)
+            r0 = add(nu, 0.0, 0.0, "initial control")
+            c = np.arange(nu)
+            rows_w.append(r0 + c); cols_w.append(self._index("U", c, 0)); vals_w.append(np.ones(nu))
+            for j, wt in zip(cp, weights):
+                rows_w.append(r0 + c); cols_w.append(self._index("U", c, j))
+                vals_w.append(np.full(nu, -wt))
+        phi, beta = self._separable_functions(sc)
+        ngb = beta.size1_out(0)
+        if ngb:
+            r0 = add(ngb, np.concatenate([c.lower for c in ocp.boundary_constraints]),
+                     np.concatenate([c.upper for c in ocp.boundary_constraints]),
+                     "boundary constraints")
+            rows_b.append(r0 + np.arange(ngb)); cols_b.append(np.arange(ngb))
         quad = self.scheme.quadrature(self.h)
         self.quadrature = quad
-        integrals = tf * ca.mtimes(INTEG, ca.DM(quad)) if INTEG.numel() else ca.MX(0, 1)
-        bnd = self._boundary_function()
-        b0 = ca.vertcat(X[:, 0], U[:, 0])
-        bf = ca.vertcat(X[:, -1], U[:, -1])
-        G, COSTS = bnd(b0, bf, P, tf, integrals)
-        if G.numel():
-            add(G, np.concatenate([c.lower for c in ocp.boundary_constraints]),
-                np.concatenate([c.upper for c in ocp.boundary_constraints]), "boundary constraints")
-        self.cost_terms = ca.Function("costs", [self.w], [COSTS])
-        self.objective = ca.sum1(COSTS) if COSTS.numel() else ca.MX(0)
-        self.g = ca.vertcat(*g) if g else ca.MX(0, 1)
+        j = np.arange(nint)  # integral j = sum_i quad_i (tf integrand_j)_i
+        Q = sp.csc_matrix((np.tile(quad, nint), (np.repeat(j, n), (
+            np.arange(n)[None, :] * ny + nx + nres + npath + j[:, None]).ravel())),
+            shape=(nint, ny * n))
+        ng = count[0]
+
+        def matrix(rows, cols, vals, ncols):
+            if not rows:
+                return None
+            return sp.csc_matrix((np.concatenate(vals) if vals else np.ones(sum(map(len, rows))),
+                                  (np.concatenate(rows), np.concatenate(cols))), shape=(ng, ncols))
+
+        self.nlp = SeparableNLP(nw, phi, Z, self.tau[None, :], beta, zb,
+                                matrix(rows_w, cols_w, vals_w, nw),
+                                matrix(rows_y, cols_y, vals_y, ny * n),
+                                matrix(rows_b, cols_b, [], ngb) if ngb else None,
+                                Q, threads=self.threads)
+        self.w, self.g, self.objective = self.nlp.w, self.nlp.g, self.nlp.f
+        self.cost_terms = self.nlp.cost_terms
         self.lbg = np.concatenate(lbg) if lbg else np.zeros(0)
         self.ubg = np.concatenate(ubg) if ubg else np.zeros(0)
-        self.scales = sc
         self._bounds()
         names = ",".join(v.name for v in ocp.variables) + "|" + ",".join(self.implicit)
-        self.layout = (f"{self.scheme.name}:{len(self.h)}:{nw}:{self.g.numel()}:"
+        self.layout = (f"{self.scheme.name}:{len(self.h)}:{nw}:{ng}:"
                        f"{hashlib.sha1((names + repr(self.g_names)).encode()).hexdigest()[:16]}")
 
     def _bounds(self) -> None:
@@ -286,8 +358,7 @@ class Transcription:
             w[start + i] = val / v.scale
         if ocp.free_final_time:
             w[self.offsets["TF"][0]] = tf / ocp.tf_scale
-        lo, hi = self.lbw, self.ubw
-        return np.clip(w, lo, hi)
+        return np.clip(w, self.lbw, self.ubw)
 
     def warm_multipliers(self, guess: Solution | None) -> dict | None:
         """The guess's multipliers when they belong to this NLP layout, else None."""

@@ -142,6 +142,7 @@ def measure(model, settings: GaitSettings, half: Solution, surface: Surface) -> 
         "belt_speed_mps": surface.speed if surface.kind == "treadmill" else 0.0,
         "walking_speed_mps": surface.speed, "surface": surface.kind,
         "mesh_intervals": int(half.meta.get("intervals", settings.intervals)),
+        "solver_build_s": float(half.meta.get("build_time_s", 0.0)),
     })
     return stride, outputs, measures
 
@@ -199,6 +200,7 @@ class GaitPredictor:
             measures["tracking_converged"] = bool(tracking.success)
             measures["tracking_iterations"] = int(tracking.iterations)
             measures["tracking_solve_time_s"] = float(tracking.solve_time_s)
+            measures["tracking_solver_build_s"] = float(tracking.meta.get("build_time_s", 0.0))
         return GaitResult(surface, half, stride, outputs, measures, tracking)
 
 

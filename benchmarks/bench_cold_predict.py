@@ -1,0 +1,96 @@
+"""A cold `treadgait predict` of this checkout beside a baseline commit's, in one run.
+
+    git worktree add /tmp/treadgait-baseline 8006428
+    .venv/bin/python -m benchmarks.bench_cold_predict --baseline /tmp/treadgait-baseline \
+        [--speed 1.2] [--warm-speed 1.3] [--mesh 50] [--work DIR]
+
+Each predict is its own process (the baseline's imports its own package from the worktree, with
+this venv), started from nothing: model load, builds, tracking guess, prediction, measures and
+files. Prints, for each: wall time, peak resident memory of the process (getrusage of the
+child), IPOPT iterations of tracking and prediction, solver builds, objective and step; then
+the ratios baseline / ours. Then a warm re-solve of ours at --warm-speed from our cold result
+(`--guess`), as a fraction of our cold wall time.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def run_predict(source: Path, out: Path, speed: float, mesh: int, guess: Path | None = None) -> dict:
+    """One predict process from the package in `source`; its measures plus wall time (s) and
+    peak resident memory (MB)."""
+    cmd = [sys.executable, "-m", "treadgait_ros.cli.main", "predict", "--belt-speed", str(speed),
+           "--mesh", str(mesh), "--out", str(out), "--json"]
+    if guess is not None:
+        cmd += ["--guess", str(guess)]
+    env = dict(os.environ, PYTHONPATH=str(source), MPLBACKEND="Agg")
+    start = time.perf_counter()
+    proc = subprocess.Popen(cmd, cwd=source, env=env, stdout=subprocess.PIPE,
+                            stderr=subprocess.DEVNULL, text=True)
+    stdout = proc.stdout.read()
+    _, status, usage = os.wait4(proc.pid, 0)
+    wall = time.perf_counter() - start
+    lines = [line for line in stdout.splitlines() if line.startswith("{")]
+    measures = json.loads((out / "measures.json").read_text()) if (out / "measures.json").exists() else {}
+    if lines:
+        measures.update(json.loads(lines[-1]))
+    measures.update({"wall_s": wall, "peak_rss_mb": usage.ru_maxrss / 1024,
+                     "exit_code": os.waitstatus_to_exitcode(status)})
+    return measures
+
+
+def row(name: str, m: dict) -> str:
+    return (f"{name:>22} {m['wall_s']:8.1f} {m['peak_rss_mb']:8.0f} "
+            f"{m.get('tracking_iterations', 0):>6} {m.get('iterations', 0):>6} "
+            f"{m.get('tracking_solver_build_s', float('nan')):7.1f} "
+            f"{m.get('solver_build_s', float('nan')):7.1f} "
+            f"{m.get('objective', float('nan')):10.5f} {m.get('step_time_s') or float('nan'):7.3f}"
+            f"  {m.get('status')}")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--baseline", type=Path, required=True, help="worktree of the baseline commit")
+    parser.add_argument("--speed", type=float, default=1.2)
+    parser.add_argument("--warm-speed", type=float, default=1.3)
+    parser.add_argument("--mesh", type=int, default=50)
+    parser.add_argument("--work", type=Path, default=None)
+    parser.add_argument("--skip-baseline", action="store_true")
+    args = parser.parse_args()
+    work = args.work or Path(tempfile.mkdtemp(prefix="bench_cold_"))
+    work.mkdir(parents=True, exist_ok=True)
+    results = {"ours": run_predict(REPO, work / "ours", args.speed, args.mesh)}
+    results["ours_warm"] = run_predict(REPO, work / "ours_warm", args.warm_speed, args.mesh,
+                                       guess=work / "ours" / "half_cycle.json")
+    if not args.skip_baseline:
+        results["baseline"] = run_predict(args.baseline.resolve(), work / "baseline", args.speed,
+                                          args.mesh)
+    print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
+          f"{platform.system()} {platform.release()}; mesh {args.mesh}, {args.speed} m/s treadmill")
+    print(f"{'':>22} {'wall s':>8} {'RSS MB':>8} {'track':>6} {'pred':>6} {'tbuild':>7} "
+          f"{'pbuild':>7} {'objective':>10} {'step s':>7}")
+    for name, m in results.items():
+        print(row(name, m))
+    ours = results["ours"]
+    print(f"warm {args.warm_speed} m/s / cold: {results['ours_warm']['wall_s'] / ours['wall_s']:.3f}")
+    if "baseline" in results:
+        base = results["baseline"]
+        print(f"baseline / ours: wall {base['wall_s'] / ours['wall_s']:.2f}, "
+              f"memory {base['peak_rss_mb'] / ours['peak_rss_mb']:.2f}, "
+              f"objective ours / baseline {ours['objective'] / base['objective']:.3f}")
+    (work / "bench_cold_predict.json").write_text(json.dumps(results, indent=1, default=str))
+    print(f"report: {work / 'bench_cold_predict.json'}")
+
+
+if __name__ == "__main__":
+    main()
