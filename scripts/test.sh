@@ -7,4 +7,6 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 source scripts/ros_env.sh
 export MPLBACKEND=Agg
+# the workers already fill the cores: one evaluation thread each, unless asked otherwise
+export TREADGAIT_THREADS=${TREADGAIT_THREADS:-1}
 exec .venv/bin/python -m pytest test -n "${TREADGAIT_TEST_WORKERS:-2}" --dist loadgroup --no-loadscope-reorder "$@"

@@ -192,15 +192,23 @@ class Probe:
         """Spin for a while."""
         self.spin_until(lambda: False, timeout=seconds)
 
-    def trigger(self, service: str, timeout: float = 10.0):
-        """Call a std_srvs/Trigger service; its response."""
+    def trigger(self, service: str, timeout: float = 10.0, idempotent: bool = False):
+        """Call a std_srvs/Trigger service; its response. An idempotent call is sent again
+        while unanswered: a service can be 'ready' (its request reader matched) before its
+        response reaches this client, and DDS then drops the first response (seen under load)."""
         from std_srvs.srv import Trigger
 
-        client = self.node.create_client(Trigger, service)
+        clients = self.__dict__.setdefault("_trigger_clients", {})
+        if service not in clients:  # one client a service: once answered, its path is matched
+            clients[service] = self.node.create_client(Trigger, service)
+        client = clients[service]
         assert self.spin_until(client.service_is_ready, timeout), f"service {service} not available"
-        future = client.call_async(Trigger.Request())
-        assert self.spin_until(future.done, timeout), f"no answer from {service}"
-        return future.result()
+        attempts = 5 if idempotent else 1
+        for _ in range(attempts):
+            future = client.call_async(Trigger.Request())
+            if self.spin_until(future.done, timeout / attempts):
+                return future.result()
+        raise AssertionError(f"no answer from {service}")
 
     def close(self) -> None:
         """Destroy the node and shut the context down."""

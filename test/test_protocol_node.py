@@ -82,7 +82,8 @@ def test_services_start_pause_resume_stop(tmp_path, probe):
     protocol = node("protocol", tmp_path, "-p", f"schedule_file:={path}", "-p", "autostart:=false")
     try:
         commands = probe.subscribe(Float64, "/treadmill/belt_speed_cmd")
-        assert probe.trigger("/treadmill/protocol/pause").message == "cannot pause: protocol is IDLE"
+        reply = probe.trigger("/treadmill/protocol/pause", idempotent=True)  # nothing to pause
+        assert reply.message == "cannot pause: protocol is IDLE"
         probe.spin_for(0.5)
         assert commands == []                                  # idle: no commands
         assert probe.trigger("/treadmill/protocol/start").success
