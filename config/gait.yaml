@@ -31,4 +31,10 @@ treadgait_gait:
       ankle_angle_r: [-15.0, 25.0]
       lumbar: [0.0, 20.0]
     speed_bound: 20.0                                  # |coordinate speed| in rad/s or m/s
+    strategy:                                          # how a prediction looks for its optimum (problems/gait_strategy.py)
+      starts: [tracking_limited_memory, tracking]      # cold: each a prediction; the lowest converged objective is kept
+      warm_starts: [guess]                             # from a given guess (--guess, the planner's neighbour)
+      solve_frame: overground                          # tracking and starts are solved in this frame, the optimum moved into the
+                                                       # requested one and polished there (tracking: ~100 IPOPT iterations overground,
+                                                       # 336-506 on the belt; one frame for both surfaces: one optimum)
     grf_threshold: 20.0                                # N, vertical GRF above which a foot is on the ground

@@ -257,3 +257,28 @@ def test_separable_solve_equals_whole_nlp_solve():
     assert ref.stats()["success"]
     assert sol.iterations == ref.stats()["iter_count"]
     assert sol.objective == pytest.approx(float(out["f"]), rel=1e-9)
+
+
+@pytest.mark.parametrize("free_time", [False, True])
+def test_signal_equals_its_interpolation_in_the_expression(free_time):
+    """A tracked signal gives the same NLP as writing its interpolation into the integrand,
+    whether the transcription evaluates it per point (fixed tf) or inside the functions."""
+    time = np.linspace(0.0, 1.0, 23)
+    values = np.sin(3.0 * time) + 0.2 * time ** 2
+    results = []
+    for as_signal in (True, False):
+        ocp = OptimalControlProblem("track")
+        x, v = ca.vertsplit(ocp.add_states(["x", "v"], -5, 5, initial=[0.0, 0.0]))
+        u = ocp.add_controls(["u"], -50, 50)
+        if free_time:
+            ocp.set_final_time(lower=0.8, upper=1.0, guess=0.9)
+        else:
+            ocp.set_final_time(1.0)
+        ocp.set_der(ca.vertcat(x, v), ca.vertcat(v, u))
+        ref = ocp.add_signal(time, values, "x") if as_signal else \
+            ca.pw_lin(ocp.t, ca.DM(time), ca.DM(values))
+        ocp.add_integral_cost(100 * (x - ref) ** 2 + 1e-3 * u ** 2 - 10 * ocp.t * x, "track")
+        results.append(require_success(solve(ocp, Method("radau", 12))))
+    assert results[0].iterations == results[1].iterations
+    assert results[0].objective == pytest.approx(results[1].objective, rel=1e-12, abs=1e-12)
+    np.testing.assert_allclose(results[0]["x"], results[1]["x"], rtol=0, atol=1e-10)

@@ -130,10 +130,6 @@ class FakePredictor:
     def __init__(self, result):
         self.result, self.asked, self.release = result, [], threading.Event()
 
-    def track(self, surface, progress=None):
-        self.asked.append(("tracking", surface.speed))
-        return self.result.tracking or self.result.half
-
     def predict(self, surface, guess=None, progress=None):
         self.asked.append((surface.speed, guess is not None))
         while not self.release.wait(0.01):
@@ -163,7 +159,7 @@ def test_worker_coalesces_commands_warm_starts_caches_and_stops(tmp_path, solved
         worker.request(0.9, keep=True)                    # a service call is never coalesced away
         fake.release.set()
         assert wait_for(lambda: len(plans) == 3)
-        assert fake.asked == [("tracking", 1.1), (1.1, True), (0.9, True), (1.4, True)]  # tracking only when uncached
+        assert fake.asked == [(1.1, False), (0.9, True), (1.4, True)]  # cold only when uncached
         assert [p.speed for p in plans] == [1.1, 0.9, 1.4] and cache.speeds() == [0.9, 1.1, 1.4]
         assert states == ["idle"] * 3
         assert failures == [] and wait_for(lambda: worker.progress.state == "idle")

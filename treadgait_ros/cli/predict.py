@@ -14,12 +14,15 @@ from treadgait_ros.plotting.gait_figure import gait_figure
 from treadgait_ros.problems.gait_prediction import predict_gait
 from treadgait_ros.problems.gait_problem import Surface
 from treadgait_ros.problems.gait_settings import load_gait_settings
+from treadgait_ros.problems.gait_strategy import first_starts
 from treadgait_ros.settings import load_parameters
 
 JSON_KEYS = ("converged", "status", "iterations", "solve_time_s", "objective", "step_time_s",
              "step_length_m", "heel_to_heel_m", "peak_vgrf_bw", "peak_anterior_grf_bw",
              "peak_hip_extension_deg", "peak_ankle_plantarflexion_deg", "mean_com_speed_ground_mps",
-             "mean_vgrf_bw", "belt_speed_mps", "walking_speed_mps", "surface", "mesh_intervals")
+             "mean_vgrf_bw", "belt_speed_mps", "walking_speed_mps", "surface", "mesh_intervals",
+             "chosen_start", "starts_tried", "starts_converged", "objective_range",
+             "max_joint_rmse_to_chosen_deg", "starts")
 
 
 def add_parser(subparsers) -> None:
@@ -33,6 +36,8 @@ def add_parser(subparsers) -> None:
     p.add_argument("--mesh", type=int, default=None, help="mesh intervals (default config/gait.yaml)")
     p.add_argument("--guess", type=Path, default=None,
                    help="initial guess: a half_cycle.json / .sto from an earlier solve (skips tracking)")
+    p.add_argument("--starts", type=int, default=None,
+                   help="use the first N starts of the strategy (config/gait.yaml strategy)")
     p.add_argument("--model", type=Path, default=None, help="OpenSim model (default: bundled 2D_gait.osim)")
     p.add_argument("--edits", type=Path, default=None, help="model edits YAML (muscle strength, mass)")
     p.add_argument("--config", type=Path, default=None, help="settings YAML (default config/gait.yaml)")
@@ -46,6 +51,10 @@ def run(args) -> int:
     params = load_parameters(args.config, "treadgait_gait") if args.config else None
     settings = load_gait_settings(params).with_overrides(intervals=args.mesh,
                                                           model_file=args.model)
+    if args.starts is not None:
+        which = "warm_starts" if args.guess else "starts"
+        settings = settings.with_overrides(
+            **{which: first_starts(getattr(settings, which), args.starts)})
     surface = Surface("overground" if args.overground else "treadmill", args.belt_speed)
     settings.check_speed(surface.speed, "walking speed" if args.overground else "belt speed")
     guess = read_solution(args.guess) if args.guess else None
@@ -62,7 +71,8 @@ def run(args) -> int:
     else:
         print(f"{label}: {m['status']} after {m['iterations']} iterations, {m['solve_time_s']:.1f} s; "
               f"step {m['step_time_s']:.3f} s, {m['step_length_m']:.3f} m; peak vGRF "
-              f"{m['peak_vgrf_bw']:.2f} BW")
+              f"{m['peak_vgrf_bw']:.2f} BW; start {m['chosen_start']} of "
+              f"{m['starts_converged']}/{m['starts_tried']} converged")
     if not m["converged"]:
         print(f"treadgait predict: the solver did not converge ({m['status']}); the last iterate "
               f"is in {out}", file=sys.stderr)

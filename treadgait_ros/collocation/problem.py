@@ -71,6 +71,21 @@ class _Integral:
     name: str
 
 
+@dataclass
+class Signal:
+    """A known function of time: samples `values` at `time` (s), interpolated linearly
+    (ca.pw_lin) and standing for `symbol` in path expressions."""
+
+    symbol: ca.SX
+    time: np.ndarray
+    values: np.ndarray
+    name: str
+
+    def of(self, t):
+        """The signal at time t (SX or numbers)."""
+        return ca.pw_lin(t, ca.DM(self.time), ca.DM(self.values))
+
+
 def _as_bounds(value, name: str) -> tuple[float, float]:
     """A value or (lower, upper) pair as a float pair, checked for order."""
     if value is None:
@@ -114,6 +129,7 @@ class OptimalControlProblem:
     _der_symbols: dict[str, ca.SX] = field(default_factory=dict)
     _boundary_symbols: dict[str, tuple[ca.SX, ca.SX]] = field(default_factory=dict)
     _integrals: list[_Integral] = field(default_factory=list)
+    signals: list[Signal] = field(default_factory=list)
 
     # ---- declaration -------------------------------------------------------------------------
     def _add(self, kind, names, lower, upper, scale, guess, initial=None, final=None) -> ca.SX:
@@ -182,6 +198,26 @@ class OptimalControlProblem:
         if not lo <= self.tf_guess <= hi:
             raise InputError(f"final time guess {self.tf_guess} outside [{lo}, {hi}]")
         self.tf_scale = float(scale) if scale is not None else max(abs(self.tf_guess), 1e-9)
+
+    def add_signal(self, time, values, name: str = "signal") -> ca.SX:
+        """A known function of time for path expressions (a reference to track, say): samples
+        at time (s), interpolated linearly. With a fixed final time the transcription evaluates
+        it once per mesh point, outside the NLP's functions."""
+        time, values = np.asarray(time, dtype=float).ravel(), np.asarray(values, dtype=float).ravel()
+        if time.size != values.size or time.size < 2 or np.any(np.diff(time) <= 0) \
+                or not np.all(np.isfinite(values)):
+            raise InputError(f"signal {name!r}: needs finite values at two or more increasing times")
+        sym = ca.SX.sym(f"signal_{name}_{len(self.signals)}")
+        self.signals.append(Signal(sym, time, values, name))
+        return sym
+
+    def signal_symbols(self) -> ca.SX:
+        """The symbols of all signals, stacked."""
+        return ca.vertcat(*[s.symbol for s in self.signals]) if self.signals else ca.SX(0, 1)
+
+    def signals_at(self, t) -> ca.SX:
+        """All signals at time t (SX), stacked like signal_symbols()."""
+        return ca.vertcat(*[s.of(t) for s in self.signals]) if self.signals else ca.SX(0, 1)
 
     # ---- dynamics ------------------------------------------------------------------------------
     def _state_names(self, expr: ca.SX) -> list[str]:

@@ -113,6 +113,7 @@ class SeparableNLP:
         self.point = point
         self.point_jac = ca.Function("point_jac", [z, c], [_nonzeros(jac)], opts)
         self.point_hess = ca.Function("point_hess", [z, c, mu], [_nonzeros(hess)], opts)
+        self.point_vjp = ca.Function("point_vjp", [z, c, mu], [ca.jtimes(y, z, mu, True)], opts)
         zbs, I = ca.SX.sym("zb", zb.size), ca.SX.sym("I", nI)
         gb, costb = boundary(zbs, I)
         nu = ca.SX.sym("nu", ngb + costb.numel())
@@ -154,6 +155,9 @@ class SeparableNLP:
               np.ones(int(bkeep.sum())))],
             triu=True)
         self.C_w, self.C_y, self.C_b, self.Q = C_w, C_y, C_b, Q
+        nz = Z.shape[0]  # sums point vectors (nz each, point-major) into NLP vectors
+        self.point_scatter = sp.csr_matrix((np.ones(nz * n), (Z.T.ravel(), np.arange(nz * n))),
+                                           shape=(nw, nz * n))
         self.Z, self.zb, self.consts = Z, zb, consts
         self.n_costs, self.n_integrals = costb.numel(), nI
         self.threads = max(1, int(threads))
@@ -190,7 +194,11 @@ class SeparableNLP:
         jac = ca.sparsity_cast(jac_nz, self.jac_sparsity)
         if self.n_integrals:
             jac = jac + ca.mtimes(C_b, ca.mtimes(gb_I, QJ))
-        grad = ca.mtimes(scatter, fz) + (ca.mtimes(QJ.T, fI) if self.n_integrals else 0)
+        grad = ca.mtimes(scatter, fz)
+        if self.n_integrals:  # through the integrals: sum_i J_i^T (Q^T df/dI)_i, reverse mode
+            mu_f = ca.reshape(ca.mtimes(_dm(self.Q.T), fI), self.point.size1_out(0), self.n)
+            vjp = ca.vec(self._map(self.point_vjp)(Zw, C, mu_f))
+            grad = grad + ca.mtimes(_dm(self.point_scatter), vjp)
         self.grad_f = ca.Function("nlp_grad_f", [w, p], [f, ca.densify(grad)],
                                   ["x", "p"], ["f", "grad_f_x"])
         self.jac_g = ca.Function("nlp_jac_g", [w, p], [g, jac], ["x", "p"], ["g", "jac_g_x"])

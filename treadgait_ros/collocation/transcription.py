@@ -124,8 +124,9 @@ class Transcription:
         res = ca.vertcat(*[ca.vec(r) for r in ocp.implicit_residuals])
         path = ca.vertcat(*[c.expr for c in ocp.path_constraints])
         integ = ca.vertcat(*[i.integrand for i in ocp._integrals])
+        sig = ocp.signal_symbols()
         try:
-            return ca.Function("point", [x, u, xd, p, ocp.t, ocp.tf], [f, res, path, integ])
+            return ca.Function("point", [x, u, xd, p, ocp.t, ocp.tf, sig], [f, res, path, integ])
         except RuntimeError as err:
             raise InputError(
                 f"problem {ocp.name!r}: a path expression uses a symbol that is not a state, "
@@ -149,6 +150,12 @@ class Transcription:
                 f"directly; wrap it in at_t0(), at_tf() or integral() ({err})"
             ) from None
 
+    def _signal_values(self, time) -> np.ndarray:
+        """(n_signals, len(time)) values of the problem's signals at times (s)."""
+        t = ca.SX.sym("t")
+        fn = ca.Function("signals", [t], [self.ocp.signals_at(t)])
+        return np.asarray(fn.map(len(time))(np.asarray(time, dtype=float)[None, :]))
+
     def _index(self, block: str, row, col=0):
         """NLP indices of block entries (row, col); broadcasts."""
         start, rows, _ = self.offsets[block]
@@ -162,14 +169,17 @@ class Transcription:
         nx, nu, nxd, npar = len(self.states), len(self.controls), len(self.implicit), len(self.params)
         ntf = 1 if ocp.free_final_time else 0
         z = ca.SX.sym("z", nx + nu + nxd + npar + ntf)
-        tau = ca.SX.sym("tau")
+        # constants of a point: tau, and the signals' values there when tf is fixed
+        c = ca.SX.sym("c", 1 + (0 if ntf else len(ocp.signals)))
+        tau = c[0]
         x, u, xd, p, tfs = ca.vertsplit(z, np.cumsum([0, nx, nu, nxd, npar, ntf]).tolist())
         tf = tfs[0] * sc["TF"][0] if ntf else ca.SX(ocp.tf_bounds[0])
         x, u, xd, p = (ca.diag(ca.DM(sc[k])) @ v if v.numel() else v
                        for k, v in (("X", x), ("U", u), ("XD", xd), ("P", p)))
-        f, res, path, integ = point(x, u, xd, p, tf * tau, tf)
+        signals = ocp.signals_at(tf * tau) if ntf else c[1:]
+        f, res, path, integ = point(x, u, xd, p, tf * tau, tf, signals)
         y = ca.vertcat(tf * f / ca.DM(sc["X"]) if nx else f, res, path, tf * integ)
-        phi = ca.Function("phi", [z, tau], [y])
+        phi = ca.Function("phi", [z, c], [y])
         zb = ca.SX.sym("zb", 2 * (nx + nu) + npar + ntf)
         ints = ca.SX.sym("integrals", len(ocp._integrals))
         b0, bf, p, tfs = ca.vertsplit(zb, np.cumsum([0, nx + nu, nx + nu, npar, ntf]).tolist())
@@ -270,7 +280,10 @@ class Transcription:
             return sp.csc_matrix((np.concatenate(vals) if vals else np.ones(sum(map(len, rows))),
                                   (np.concatenate(rows), np.concatenate(cols))), shape=(ng, ncols))
 
-        self.nlp = SeparableNLP(nw, phi, Z, self.tau[None, :], beta, zb,
+        consts = self.tau[None, :]
+        if ocp.signals and not ocp.free_final_time:
+            consts = np.vstack([consts, self._signal_values(ocp.tf_bounds[0] * self.tau)])
+        self.nlp = SeparableNLP(nw, phi, Z, consts, beta, zb,
                                 matrix(rows_w, cols_w, vals_w, nw),
                                 matrix(rows_y, cols_y, vals_y, ny * n),
                                 matrix(rows_b, cols_b, [], ngb) if ngb else None,
@@ -399,7 +412,7 @@ class Transcription:
         u = ca.vertcat(*[v.symbol for v in self.controls])
         p = ca.vertcat(*[v.symbol for v in self.params])
         xd = ca.vertcat(*[ocp._der_symbols[n] for n in self.implicit])
-        fn = ca.Function("sample", [x, u, xd, p, ocp.t, ocp.tf], [expr])
+        fn = ca.Function("sample", [x, u, xd, p, ocp.t, ocp.tf, ocp.signal_symbols()], [expr])
         n = solution.time.size
 
         def rows(names, group):
@@ -412,5 +425,6 @@ class Transcription:
             np.repeat(np.array([[solution.parameters[v.name]] for v in self.params]).reshape(-1, 1), n, 1),
             solution.time.reshape(1, -1),
             np.full((1, n), solution.duration),
+            self._signal_values(solution.time) if ocp.signals else np.zeros((0, n)),
         )
         return np.asarray(out).T

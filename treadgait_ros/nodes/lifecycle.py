@@ -41,6 +41,19 @@ def spin_while(node, keep_going: Callable[[], bool], timeout_sec: float = 0.1) -
         pass
 
 
+def flush(publishers, timeout_s: float = 2.0) -> None:
+    """Wait (at most timeout_s each) until every subscriber acknowledged what these reliable
+    publishers sent, so the last messages are not lost when the node goes away. Nothing to
+    wait for once interrupted (the context is shut down)."""
+    from rclpy.duration import Duration
+
+    if not rclpy.ok():
+        return
+    for publisher in publishers:
+        if publisher is not None:
+            publisher.wait_for_all_acked(Duration(seconds=timeout_s))
+
+
 def close(node) -> None:
     """Destroy node and shut rclpy down (idempotent)."""
     node.destroy_node()

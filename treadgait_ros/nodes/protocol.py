@@ -17,7 +17,7 @@ from treadgait_msgs.msg import ProtocolStatus
 from treadgait_ros.errors import InputError
 from treadgait_ros.nodes import (BELT_SPEED_TOPIC, PROTOCOL_SERVICE_PREFIX, PROTOCOL_STATUS_TOPIC, declare,
                                  resolve_config_file)
-from treadgait_ros.nodes.lifecycle import close, create, spin_while
+from treadgait_ros.nodes.lifecycle import close, create, flush, spin_while
 from treadgait_ros.protocols.clock import ProtocolClock, State
 from treadgait_ros.protocols.schedule import load_schedule
 
@@ -101,6 +101,8 @@ def main(args=None) -> int:
         return 2
     try:
         spin_while(node, lambda: not (node.exit_on_finish and node.finished))
+        if node.finished:  # not interrupted: the final FINISHED status reaches recorders
+            flush((node.status_pub, node.speed_pub))
     finally:
         close(node)
     return 0

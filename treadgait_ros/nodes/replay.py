@@ -16,7 +16,7 @@ from rclpy.parameter import Parameter
 
 from treadgait_ros.errors import InputError
 from treadgait_ros.nodes import declare, message_class
-from treadgait_ros.nodes.lifecycle import close, create, spin_while
+from treadgait_ros.nodes.lifecycle import close, create, flush, spin_while
 from treadgait_ros.nodes.qos import matching_qos, profiles_from_yaml
 from treadgait_ros.recording.reader import BagReader
 
@@ -134,7 +134,7 @@ def main(args=None, overrides: list[Parameter] | None = None) -> int:
         spin_while(node, lambda: not node.done, TICK)
         if node.done:
             node.get_logger().info(f"replayed {node.published} messages")
-            time.sleep(0.5)  # let the middleware deliver the last messages before the publishers go
+            flush(node.publishers_by_topic.values())  # the last messages reach every subscriber
     finally:
         close(node)
     return 0

@@ -156,10 +156,7 @@ class SolveWorker:
                                   elapsed_s=time.monotonic() - self._started))
                 return self._stopping
 
-        surface = Surface("treadmill", speed)
-        start = guess.half if guess is not None else None
-        if start is None:   # the tracking problem first, as predict() would, but a stop ends the solve here
-            start = self.predictor.track(surface, lambda info: report("tracking", info))
-            if self._stopping:
-                return None
-        return plan_from_result(self.predictor.predict(surface, start, report))
+        # the predictor's strategy, cold or warm; a stop ends each remaining IPOPT run at once
+        result = self.predictor.predict(Surface("treadmill", speed),
+                                        guess.half if guess is not None else None, report)
+        return None if self._stopping else plan_from_result(result)

@@ -1,5 +1,5 @@
-"""Predict gait at one speed on one surface: tracking (when there is no guess), prediction,
-the full stride, and its measures.
+"""Predict gait at one speed on one surface: tracking (when there is no guess), the
+prediction by the solve strategy (gait_strategy), the full stride, and its measures.
 
     result = predict_gait(model, settings, Surface("treadmill", 1.2))
     result.stride["/jointset/hip_r/hip_flexion_r/value"], result.measures["step_time_s"]
@@ -17,9 +17,11 @@ from treadgait_ros.collocation import Solution, SolverOptions
 from treadgait_ros.io.sto import read_sto
 from treadgait_ros.errors import TreadgaitError
 from treadgait_ros.metrics.gait import GAIT_MEASURES, StrideData, gait_measures
+from treadgait_ros.metrics.gait_cycle import ANGLES, curve_rmse
 from treadgait_ros.problems.gait_cycle import change_frame, full_stride, reference_guess
 from treadgait_ros.problems.gait_problem import Surface, predictive_problem, tracking_problem
 from treadgait_ros.problems.gait_settings import GaitSettings
+from treadgait_ros.problems.gait_strategy import choose, descend
 from treadgait_ros.problems.gait_structure import SIDES, GaitStructure, gait_structure
 from treadgait_ros.problems.naming import speed_path, value_path
 
@@ -176,32 +178,76 @@ class GaitPredictor:
         return self._problems[key]
 
     def track(self, surface: Surface, progress=None) -> Solution:
-        """The tracking solution on this surface (the prediction's default guess)."""
+        """The tracking solution on this surface."""
         start = reference_guess(self.model, self.reference, self.structure,
                                 treadmill=surface.kind == "treadmill")
         return self.problem("tracking", surface.kind).solve(surface, start, self.options, progress)
 
     def predict(self, surface: Surface, guess: Solution | None = None, progress=None) -> GaitResult:
-        """Tracking (only without a guess) then prediction; progress(stage, IterationInfo)."""
+        """The prediction at surface.speed by the strategy of the settings (gait_strategy).
+        The tracking (cold, without a guess) and every start are solved in the frame of
+        settings.solve_frame; the chosen optimum is then moved into the requested frame and
+        polished there with the exact Hessian (a change of frame keeps an optimum optimal, so
+        this takes 0 iterations when it is one), so treadmill and overground reach one optimum.
+        progress(stage, IterationInfo); the measures carry every start's outcome."""
         self.settings.check_speed(surface.speed, "walking speed" if surface.kind == "overground"
                                   else "belt speed")
 
         def report(stage):
             return (lambda info: progress(stage, info)) if progress else None
 
+        frame = Surface(self.settings.solve_frame, surface.speed)
         tracking = None
         if guess is None:
-            tracking = guess = self.track(surface, report("tracking"))
-        start = to_surface(guess, self.model, self.structure, surface)
-        half = self.problem("predictive", surface.kind).solve(surface, start, self.options,
-                                                              report("predictive"))
+            tracking = self.track(frame, report(f"tracking ({frame.kind})"))
+            guess, starts = tracking, self.settings.starts
+        else:
+            starts = self.settings.warm_starts
+        start = to_surface(guess, self.model, self.structure, frame)
+        problem = self.problem("predictive", frame.kind)
+        outcomes = [descend(problem, frame, start, name, self.options, report) for name in starts]
+        chosen = choose(outcomes)
+        half = chosen.solution
+        if frame.kind != surface.kind:
+            moved = to_surface(half, self.model, self.structure, surface)
+            if not half.success:
+                moved.multipliers = {}
+            polished = self.problem("predictive", surface.kind).solve(
+                surface, moved, self.options, report(f"predictive {chosen.start}: in the {surface.kind} frame"))
+            chosen.phases.append((f"{surface.kind} frame", polished.status, int(polished.iterations)))
+            polished.iterations += half.iterations
+            polished.solve_time_s += half.solve_time_s
+            chosen.solution = half = polished
         stride, outputs, measures = measure(self.model, self.settings, half, surface)
+        result = GaitResult(surface, half, stride, outputs, measures,
+                            None if tracking is None else to_surface(tracking, self.model,
+                                                                     self.structure, surface))
+        measures.update(self._evidence(result, outcomes, chosen, frame))
+        measures["solve_frame"] = frame.kind
         if tracking is not None:
             measures["tracking_converged"] = bool(tracking.success)
             measures["tracking_iterations"] = int(tracking.iterations)
             measures["tracking_solve_time_s"] = float(tracking.solve_time_s)
             measures["tracking_solver_build_s"] = float(tracking.meta.get("build_time_s", 0.0))
-        return GaitResult(surface, half, stride, outputs, measures, tracking)
+        return result
+
+    def _evidence(self, result: GaitResult, outcomes, chosen, frame: Surface) -> dict:
+        """How hard the strategy looked: every start, the chosen one, how many converged, the
+        spread of the converged optima (objective range, largest joint-angle RMSE to the chosen
+        one over the gait cycle, deg; the other starts measured in the frame they were solved in)."""
+        converged = [o for o in outcomes if o.solution.success]
+        rmse = 0.0
+        for o in converged:
+            if o is not chosen:
+                other = GaitResult(frame, o.solution,
+                                   *measure(self.model, self.settings, o.solution, frame))
+                d = curve_rmse(self.model, other, result)
+                rmse = max(rmse, *(d[name] for name in ANGLES))
+        objectives = [o.solution.objective for o in converged]
+        return {"starts": [o.summary() for o in outcomes], "chosen_start": chosen.start,
+                "starts_tried": len(outcomes), "starts_converged": len(converged),
+                "objective_range": [min(objectives), max(objectives)] if objectives else None,
+                "max_joint_rmse_to_chosen_deg": float(rmse)}
 
 
 def predict_gait(model, settings: GaitSettings, surface: Surface, guess: Solution | None = None,

@@ -173,7 +173,7 @@ def tracking_problem(model, settings: GaitSettings, surface_kind: str, reference
                 values = np.zeros_like(values)
             else:
                 values = values - values[0]
-        errors.append(q[i] - ca.pw_lin(ocp.t, ca.DM(time), ca.DM(values)))
+        errors.append(q[i] - ocp.add_signal(time, values, f"reference {name}"))
     ocp.add_integral_cost(settings.coordinate_weight * ca.sumsqr(ca.vertcat(*errors)), "tracking")
     ocp.add_integral_cost(settings.activation_weight * ca.sumsqr(a), "activations")
     ocp.add_integral_cost(settings.lumbar_weight * ca.sumsqr(u), "lumbar")

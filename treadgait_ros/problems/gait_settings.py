@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from treadgait_ros.errors import InputError
+from treadgait_ros.problems.gait_strategy import check_starts
 from treadgait_ros.settings import DATA_DIR, default_parameters
 
 
@@ -33,6 +34,9 @@ class GaitSettings:
     bounds: dict
     speed_bound: float
     grf_threshold: float
+    starts: tuple[str, ...] = ("tracking",)
+    warm_starts: tuple[str, ...] = ("guess",)
+    solve_frame: str = "overground"
 
     def with_overrides(self, **changes) -> "GaitSettings":
         """A copy with some fields changed, checked again."""
@@ -52,6 +56,11 @@ class GaitSettings:
         lo, hi = self.speed_limits
         if not (0 <= lo < hi):
             raise InputError(f"speed_limits must satisfy 0 <= lower < upper, got {self.speed_limits}")
+        check_starts(self.starts, "strategy.starts")
+        check_starts(self.warm_starts, "strategy.warm_starts")
+        if self.solve_frame not in ("treadmill", "overground"):
+            raise InputError("strategy.solve_frame must be 'treadmill' or 'overground', "
+                             f"got {self.solve_frame!r}")
         lo, hi = self.step_time_bounds
         if not (0 < lo < hi):
             raise InputError(f"step_time_bounds must satisfy 0 < lower < upper, got {self.step_time_bounds}")
@@ -102,6 +111,9 @@ def load_gait_settings(params: dict | None = None) -> GaitSettings:
             bounds=bounds,
             speed_bound=float(params["speed_bound"]),
             grf_threshold=float(params["grf_threshold"]),
+            starts=tuple(params["strategy"]["starts"]),
+            warm_starts=tuple(params["strategy"]["warm_starts"]),
+            solve_frame=str(params["strategy"]["solve_frame"]),
         )
     except KeyError as err:
         raise InputError(f"gait settings lack {err}") from None

@@ -1,0 +1,69 @@
+"""The solve strategy on a coarse mesh: the chosen optimum is the lowest converged start, the
+evidence is complete, the answer is deterministic, and cold treadmill and cold overground
+predictions reach the same optimum."""
+import numpy as np
+import pytest
+
+from conftest import COARSE_SPEED
+from treadgait_ros.metrics.gait_cycle import ANGLES, curve_rmse
+from treadgait_ros.problems.gait_prediction import GaitPredictor
+from treadgait_ros.problems.gait_problem import Surface
+from treadgait_ros.problems.gait_strategy import check_starts, first_starts
+from treadgait_ros.errors import InputError
+
+
+def test_chosen_start_is_the_lowest_converged(coarse_gait):
+    settings, _, result = coarse_gait
+    m = result.measures
+    assert [s["start"] for s in m["starts"]] == list(settings.starts)
+    assert len(m["starts"]) >= 2                        # the default strategy looks more than once
+    converged = [s for s in m["starts"] if s["converged"]]
+    assert m["starts_converged"] == len(converged) >= 1
+    best = min(converged, key=lambda s: s["objective"])
+    assert m["chosen_start"] == best["start"]
+    assert m["objective"] == best["objective"]
+    assert m["objective_range"] == [best["objective"], max(s["objective"] for s in converged)]
+    assert m["max_joint_rmse_to_chosen_deg"] >= 0.0
+    assert m["iterations"] == sum(p["iterations"] for p in best["phases"])
+    limited = [s for s in m["starts"] if s["start"].endswith("limited_memory")]
+    assert all([p["phase"] for p in s["phases"]] == ["limited-memory", "exact Hessian"]
+               for s in limited)
+
+
+@pytest.fixture(scope="module")
+def cold_overground(coarse_gait):
+    settings, model, _ = coarse_gait
+    return GaitPredictor(model, settings).predict(Surface("overground", COARSE_SPEED))
+
+
+def test_cold_treadmill_and_cold_overground_reach_the_same_optimum(coarse_gait, cold_overground):
+    """Same strategy, same start (the tracking solution, moved into each frame): one problem
+    seen from two frames, so one optimum (the issue's bar: 0.5 % and 0.5 deg)."""
+    _, model, tm = coarse_gait
+    og = cold_overground
+    assert og.measures["converged"]
+    assert og.measures["chosen_start"] == tm.measures["chosen_start"]
+    assert og.measures["objective"] == pytest.approx(tm.measures["objective"], rel=5e-3)
+    d = curve_rmse(model, tm, og)
+    assert max(d[a] for a in ANGLES) < 0.5, d
+
+
+def test_same_inputs_same_answer(coarse_gait):
+    """Nothing is random: a second predictor from the same guess gives the same bits."""
+    settings, model, base = coarse_gait
+    a = GaitPredictor(model, settings).predict(Surface("treadmill", 1.1), base.half)
+    b = GaitPredictor(model, settings).predict(Surface("treadmill", 1.1), base.half)
+    assert a.measures["objective"] == b.measures["objective"]
+    for name in a.half.states:
+        np.testing.assert_array_equal(a.half[name], b.half[name])
+
+
+def test_bad_strategies_are_refused():
+    with pytest.raises(InputError, match="unknown start 'random'"):
+        check_starts(["tracking", "random"])
+    with pytest.raises(InputError, match="at least one start"):
+        check_starts([])
+    with pytest.raises(InputError, match="from 1 to 2.*got 3"):
+        first_starts(("tracking", "guess"), 3)
+    with pytest.raises(InputError, match="got 0"):
+        first_starts(("tracking", "guess"), 0)

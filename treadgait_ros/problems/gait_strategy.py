@@ -1,0 +1,89 @@
+"""How every gait prediction looks for its optimum: several starts, each a short chain of IPOPT
+phases, and the lowest converged objective kept, with the evidence of how hard it looked.
+
+A start names where it begins and how it descends (config/gait.yaml, `strategy`):
+- `tracking` / `guess`: the tracking solution (cold) or the given guess, moved into the
+  prediction's frame, then IPOPT with the exact Hessian;
+- `tracking_limited_memory` / `guess_limited_memory`: the same start, first IPOPT with a
+  limited-memory Hessian, then the exact Hessian from its primal-dual point (a polish: it
+  accepts a KKT point in 0 iterations, and says so when it is not one). At 1.2 m/s, 50 Radau
+  intervals, the limited-memory descent from the treadmill tracking guess ended at 0.0172
+  where the exact one ended at 0.0362-0.0407 (2026-12-16).
+Nothing is random: the same inputs give the same answer.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from treadgait_ros.collocation import Solution, SolverOptions
+from treadgait_ros.errors import InputError
+
+START_KINDS = ("tracking", "tracking_limited_memory", "guess", "guess_limited_memory")
+LIMITED_MEMORY = {"hessian_approximation": "limited-memory"}
+
+
+@dataclass
+class StartOutcome:
+    """One start: its name, the solution of its last phase (iterations and solve time summed
+    over its phases) and its phases' (name, status, iterations)."""
+
+    start: str
+    solution: Solution
+    phases: list
+
+    def summary(self) -> dict:
+        """JSON-ready facts of this start."""
+        s = self.solution
+        return {"start": self.start, "converged": bool(s.success), "status": s.status,
+                "objective": float(s.objective), "iterations": int(s.iterations),
+                "solve_time_s": float(s.solve_time_s), "step_time_s": float(s.duration),
+                "phases": [{"phase": p, "status": st, "iterations": it} for p, st, it in self.phases]}
+
+
+def check_starts(starts, what: str = "strategy.starts") -> tuple[str, ...]:
+    """The start names if each is known and there is at least one, else InputError."""
+    starts = tuple(str(s) for s in starts)
+    if not starts:
+        raise InputError(f"{what} must name at least one start")
+    for s in starts:
+        if s not in START_KINDS:
+            raise InputError(f"{what}: unknown start {s!r}; known: {', '.join(START_KINDS)}")
+    return starts
+
+
+def first_starts(starts: tuple[str, ...], count) -> tuple[str, ...]:
+    """The first `count` starts (`predict --starts N`); InputError naming a bad count."""
+    if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or \
+            not 1 <= count <= len(starts):
+        raise InputError(f"--starts must be an integer from 1 to {len(starts)} "
+                         f"(the starts {', '.join(starts)}), got {count!r}")
+    return starts[:count]
+
+
+def descend(problem, surface, start: Solution, name: str, options: SolverOptions,
+            report) -> StartOutcome:
+    """Run one start's phases from `start` (already in the prediction's frame)."""
+    phases = []
+    solution = start
+    total_iterations, total_time = 0, 0.0
+    if name.endswith("limited_memory"):
+        lm = replace(options, extra={**options.extra, **LIMITED_MEMORY})
+        solution = problem.solve(surface, start, lm, report(f"predictive {name}: limited-memory"))
+        phases.append(("limited-memory", solution.status, int(solution.iterations)))
+        total_iterations += solution.iterations
+        total_time += solution.solve_time_s
+        if not solution.success:
+            solution.multipliers = {}  # polish from its values only
+    solution = problem.solve(surface, solution, options, report(f"predictive {name}: exact Hessian"))
+    phases.append(("exact Hessian", solution.status, int(solution.iterations)))
+    solution.iterations = int(total_iterations + solution.iterations)
+    solution.solve_time_s = float(total_time + solution.solve_time_s)
+    return StartOutcome(name, solution, phases)
+
+
+def choose(outcomes: list[StartOutcome]) -> StartOutcome:
+    """The converged start of lowest objective (the first start when none converged)."""
+    converged = [o for o in outcomes if o.solution.success and np.isfinite(o.solution.objective)]
+    return min(converged, key=lambda o: o.solution.objective) if converged else outcomes[0]
