@@ -78,6 +78,19 @@ def test_a_changed_measure_or_grf_is_reported(tmp_path, solved, capsys):
     assert treadgait(["bag-validate", str(bag), "--atol", "2.0"]) == 0
 
 
+def test_strategy_fields_are_checked(tmp_path, solved, capsys):
+    """The chosen objective must be the published measure's, and a converged solution must have
+    had a converged start."""
+    _, fields = solved
+    assert fields["starts_tried"] >= 2 and 1 <= fields["starts_converged"] <= fields["starts_tried"]
+    bag = write_bag(tmp_path / "bag", [{**fields, "objective": fields["objective"] * 1.01},
+                                       {**fields, "starts_converged": 0}])
+    assert treadgait(["bag-validate", str(bag), "--json"]) == 1
+    report = json.loads(capsys.readouterr().out)
+    bad = [[row["name"] for row in r["rows"] if not row["agrees"]] for r in report["results"]]
+    assert bad == [["objective"], ["starts_converged", "starts_converged_of_tried"]]
+
+
 @pytest.mark.parametrize("case", ["other model", "no solutions", "no bag", "missing measure"])
 def test_bad_input_exits_2_or_1(tmp_path, solved, case, capsys):
     _, fields = solved

@@ -96,7 +96,8 @@ def test_custom_types_are_stored_with_their_definition_and_hash(tmp_path):
         muscle_names=[], activations=np.zeros(0),
         grf_left=[vector(x=0.0, y=0.0, z=600.0)], grf_right=[vector(x=1.0, y=2.0, z=3.0)],
         measure_names=["step_time"], measure_values=np.array([0.55]),
-        success=True, solver_status="Solve_Succeeded", iterations=33, solve_time=12.5, from_cache=False)
+        success=True, solver_status="Solve_Succeeded", iterations=33, solve_time=12.5, from_cache=False,
+        objective=0.0167, starts_tried=2, starts_converged=2)
     store = defs.typestore
     with BagWriter(tmp_path / "bag", definitions=defs) as writer:
         writer.add_topic("/gait/solution", "treadgait_msgs/msg/GaitSolution")

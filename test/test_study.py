@@ -29,6 +29,11 @@ def test_study_runs_every_stage(study):
     assert all(m["converged"] for m in data["block"].values())
     for key in ("overground", "overground_from_treadmill", "treadmill_from_overground"):
         assert data[key]["converged"], key
+    report = (out / "report.md").read_text()
+    assert "How hard each prediction looked" in report
+    for speed, m in data["treadmill"].items():   # the spread of every speed, as in study.json
+        assert f"| treadmill {float(speed):g} | {m['chosen_start']} | {m['starts_converged']} / " \
+               f"{m['starts_tried']} |" in report, speed
     for name in ("fig4_speeds.png", "fig5_treadmill_vs_overground.png", "tracked_vs_predicted.png",
                  "block/fall/block_fall.png", "treadmill_1.8/stride.sto", "overground_1.2/grf.sto"):
         assert (out / name).stat().st_size > 0, name

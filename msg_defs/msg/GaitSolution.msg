@@ -27,3 +27,6 @@ string solver_status            # the solver's own word, e.g. Solve_Succeeded
 int32 iterations                # solver iterations
 float64 solve_time              # s, wall-clock time of the solve
 bool from_cache                 # served from the solution cache without solving
+float64 objective               # the chosen optimum's objective (effort per distance walked)
+int32 starts_tried              # starts of the solve strategy tried for this solution
+int32 starts_converged          # of which converged; the lowest converged objective was chosen

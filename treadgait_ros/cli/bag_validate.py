@@ -47,6 +47,7 @@ class RecordedGait:
     measures: dict
     published: dict
     grf_gap_n: float
+    strategy: dict
 
 
 def add_parser(subparsers) -> None:
@@ -113,7 +114,9 @@ def recompute(bag: Path, model, settings, expected_model_id: str) -> list[Record
                                       np.array([[v.x, v.y, v.z] for v in getattr(msg, f"grf_{foot}")]))))
                   for foot, side in FEET.items())
         out.append(RecordedGait(record.log_time_ns * 1e-9, float(msg.belt_speed), bool(msg.from_cache), stride,
-                                outputs, measures, dict(zip(msg.measure_names, map(float, msg.measure_values))), gap))
+                                outputs, measures, dict(zip(msg.measure_names, map(float, msg.measure_values))), gap,
+                                {"objective": float(msg.objective), "starts_tried": int(msg.starts_tried),
+                                 "starts_converged": int(msg.starts_converged), "success": bool(msg.success)}))
     return out
 
 
@@ -125,6 +128,14 @@ def compare(gait: RecordedGait, rtol: float, atol: float) -> list[tuple[str, flo
         rows.append((name, mine, theirs, theirs is not None and abs(mine - theirs) <= atol + rtol * abs(theirs)))
     scale = max(float(np.max(np.abs(gait.outputs[f"grf_{side}"]))) for side in FEET.values())
     rows.append(("grf_max_gap_n", gait.grf_gap_n, 0.0, gait.grf_gap_n <= atol + rtol * scale))
+    # the strategy's fields: the objective is the measure's, and a converged solution had a
+    # converged start among those tried
+    s = gait.strategy
+    for name in ("objective", "starts_tried", "starts_converged"):
+        theirs = gait.published.get(name)
+        rows.append((name, s[name], theirs, theirs is not None and s[name] == theirs))
+    counts = 0 <= s["starts_converged"] <= s["starts_tried"] and (s["starts_converged"] >= 1 or not s["success"])
+    rows.append(("starts_converged_of_tried", float(s["starts_converged"]), float(s["starts_tried"]), counts))
     return rows
 
 

@@ -65,4 +65,6 @@ def solution_fields(model, plan: GaitPlan, model_id: str) -> dict:
         "measure_names": list(numeric), "measure_values": list(numeric.values()),
         "success": bool(m["converged"]), "solver_status": str(m["status"]), "iterations": int(m["iterations"]),
         "solve_time": float(m["solve_time_s"]), "from_cache": plan.from_cache,
+        "objective": float(m["objective"]), "starts_tried": int(m.get("starts_tried", 0)),
+        "starts_converged": int(m.get("starts_converged", 0)),
     }

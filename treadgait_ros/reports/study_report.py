@@ -151,6 +151,14 @@ def render(r: StudyResult, settings) -> str:
         ratio = m["step_length_m"] / (res.surface.speed * m["step_time_s"])
         lines.append(f"| {label} | {m['converged']} | {m['iterations']} | {m['mean_com_speed_ground_mps']:+.4f} | "
                      f"{m['mean_vgrf_bw']:.4f} | {ratio:.4f} |")
+    lines += ["", "How hard each prediction looked (the solve strategy: every start, the lowest converged "
+              "objective kept):", "", "| run | chosen start | converged / tried | objective range of the "
+              "converged starts | largest joint-angle RMSE to the chosen (deg) |", "| --- | --- | --- | --- | --- |"]
+    for label, res in runs.items():
+        m = res.measures
+        lo, hi = m["objective_range"] or (float("nan"), float("nan"))
+        lines.append(f"| {label} | {m['chosen_start']} | {m['starts_converged']} / {m['starts_tried']} | "
+                     f"{lo:.6g} – {hi:.6g} | {m['max_joint_rmse_to_chosen_deg']:.2f} |")
     lines += ["", "## 6. What we trust, and why", ""] + trust(r, settings) + [""]
     return "\n".join(lines) + "\n"
 
