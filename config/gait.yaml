@@ -33,6 +33,7 @@ treadgait_gait:
     speed_bound: 20.0                                  # |coordinate speed| in rad/s or m/s
     strategy:                                          # how a prediction looks for its optimum (problems/gait_strategy.py)
       starts: [tracking_limited_memory, tracking]      # cold: each a prediction; the lowest converged objective is kept
+      limited_memory_iterations: 600                   # cap of a limited-memory descent; the exact polish starts from its last point
       warm_starts: [guess]                             # from a given guess (--guess, the planner's neighbour)
       solve_frame: overground                          # tracking and starts are solved in this frame, the optimum moved into the
                                                        # requested one and polished there (tracking: ~100 IPOPT iterations overground,

@@ -1,6 +1,8 @@
 """The solve strategy on a coarse mesh: the chosen optimum is the lowest converged start, the
 evidence is complete, the answer is deterministic, and cold treadmill and cold overground
 predictions reach the same optimum."""
+import re
+
 import numpy as np
 import pytest
 
@@ -10,6 +12,8 @@ from treadgait_ros.problems.gait_prediction import GaitPredictor
 from treadgait_ros.problems.gait_problem import Surface
 from treadgait_ros.problems.gait_strategy import check_starts, first_starts
 from treadgait_ros.errors import InputError
+from treadgait_ros.problems.gait_settings import load_gait_settings
+from treadgait_ros.settings import default_parameters
 
 
 def test_chosen_start_is_the_lowest_converged(coarse_gait):
@@ -26,8 +30,13 @@ def test_chosen_start_is_the_lowest_converged(coarse_gait):
     assert m["max_joint_rmse_to_chosen_deg"] >= 0.0
     assert m["iterations"] == sum(p["iterations"] for p in best["phases"])
     limited = [s for s in m["starts"] if s["start"].endswith("limited_memory")]
-    assert all([p["phase"] for p in s["phases"]] == ["limited-memory", "exact Hessian"]
+    assert all([p["phase"] for p in s["phases"]][:2] == ["limited-memory", "exact Hessian"]
                for s in limited)
+    assert all(s["phases"][0]["iterations"] <= settings.limited_memory_iterations for s in limited)
+    # the chosen start, solved overground, is polished in the treadmill frame as its last phase
+    assert m["solve_frame"] == "overground"
+    assert [s for s in m["starts"] if s["start"] == m["chosen_start"]][0]["phases"][-1]["phase"] == \
+        "treadmill frame"
 
 
 @pytest.fixture(scope="module")
@@ -67,3 +76,15 @@ def test_bad_strategies_are_refused():
         first_starts(("tracking", "guess"), 3)
     with pytest.raises(InputError, match="got 0"):
         first_starts(("tracking", "guess"), 0)
+
+
+@pytest.mark.parametrize(("field", "value", "message"), [
+    ("limited_memory_iterations", 0, "limited_memory_iterations must be a positive integer, got 0"),
+    ("solve_frame", "moon", "solve_frame must be 'treadmill' or 'overground', got 'moon'"),
+    ("starts", ["tracking", "dice"], "unknown start 'dice'"),
+])
+def test_bad_strategy_settings_name_the_value(field, value, message):
+    params = default_parameters("gait.yaml", "treadgait_gait")
+    params["strategy"] = {**params["strategy"], field: value}
+    with pytest.raises(InputError, match=re.escape(message)):
+        load_gait_settings(params)

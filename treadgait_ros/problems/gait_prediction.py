@@ -205,7 +205,8 @@ class GaitPredictor:
             starts = self.settings.warm_starts
         start = to_surface(guess, self.model, self.structure, frame)
         problem = self.problem("predictive", frame.kind)
-        outcomes = [descend(problem, frame, start, name, self.options, report) for name in starts]
+        outcomes = [descend(problem, frame, start, name, self.options, report,
+                            self.settings.limited_memory_iterations) for name in starts]
         chosen = choose(outcomes)
         half = chosen.solution
         if frame.kind != surface.kind:

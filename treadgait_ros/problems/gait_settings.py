@@ -37,6 +37,7 @@ class GaitSettings:
     starts: tuple[str, ...] = ("tracking",)
     warm_starts: tuple[str, ...] = ("guess",)
     solve_frame: str = "overground"
+    limited_memory_iterations: int = 600
 
     def with_overrides(self, **changes) -> "GaitSettings":
         """A copy with some fields changed, checked again."""
@@ -57,6 +58,9 @@ class GaitSettings:
         if not (0 <= lo < hi):
             raise InputError(f"speed_limits must satisfy 0 <= lower < upper, got {self.speed_limits}")
         check_starts(self.starts, "strategy.starts")
+        if isinstance(self.limited_memory_iterations, bool) or self.limited_memory_iterations < 1:
+            raise InputError("strategy.limited_memory_iterations must be a positive integer, "
+                             f"got {self.limited_memory_iterations!r}")
         check_starts(self.warm_starts, "strategy.warm_starts")
         if self.solve_frame not in ("treadmill", "overground"):
             raise InputError("strategy.solve_frame must be 'treadmill' or 'overground', "
@@ -114,6 +118,7 @@ def load_gait_settings(params: dict | None = None) -> GaitSettings:
             starts=tuple(params["strategy"]["starts"]),
             warm_starts=tuple(params["strategy"]["warm_starts"]),
             solve_frame=str(params["strategy"]["solve_frame"]),
+            limited_memory_iterations=int(params["strategy"]["limited_memory_iterations"]),
         )
     except KeyError as err:
         raise InputError(f"gait settings lack {err}") from None

@@ -63,19 +63,22 @@ def first_starts(starts: tuple[str, ...], count) -> tuple[str, ...]:
 
 
 def descend(problem, surface, start: Solution, name: str, options: SolverOptions,
-            report) -> StartOutcome:
-    """Run one start's phases from `start` (already in the prediction's frame)."""
+            report, limited_memory_iterations: int) -> StartOutcome:
+    """Run one start's phases from `start` (already in the prediction's frame). The
+    limited-memory phase stops after limited_memory_iterations; the exact phase starts from
+    its primal-dual point whether or not it converged (at 1.8 m/s, 50 intervals: from an
+    iterate stopped at 1500 iterations, 20 exact iterations to 0.0346 with its multipliers,
+    105 to 0.0567 without)."""
     phases = []
     solution = start
     total_iterations, total_time = 0, 0.0
     if name.endswith("limited_memory"):
-        lm = replace(options, extra={**options.extra, **LIMITED_MEMORY})
+        lm = replace(options, max_iter=int(limited_memory_iterations),
+                     extra={**options.extra, **LIMITED_MEMORY})
         solution = problem.solve(surface, start, lm, report(f"predictive {name}: limited-memory"))
         phases.append(("limited-memory", solution.status, int(solution.iterations)))
         total_iterations += solution.iterations
         total_time += solution.solve_time_s
-        if not solution.success:
-            solution.multipliers = {}  # polish from its values only
     solution = problem.solve(surface, solution, options, report(f"predictive {name}: exact Hessian"))
     phases.append(("exact Hessian", solution.status, int(solution.iterations)))
     solution.iterations = int(total_iterations + solution.iterations)
