@@ -174,6 +174,7 @@ class Probe:
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
         self.received: dict[str, list] = {}
+        self.trigger_clients: dict = {}  # one client a service: once answered, its path is matched
 
     def subscribe(self, msg_type, topic: str, qos=10) -> list:
         """Collect messages of topic into the returned list."""
@@ -198,10 +199,9 @@ class Probe:
         response reaches this client, and DDS then drops the first response (seen under load)."""
         from std_srvs.srv import Trigger
 
-        clients = self.__dict__.setdefault("_trigger_clients", {})
-        if service not in clients:  # one client a service: once answered, its path is matched
-            clients[service] = self.node.create_client(Trigger, service)
-        client = clients[service]
+        if service not in self.trigger_clients:
+            self.trigger_clients[service] = self.node.create_client(Trigger, service)
+        client = self.trigger_clients[service]
         assert self.spin_until(client.service_is_ready, timeout), f"service {service} not available"
         attempts = 5 if idempotent else 1
         for _ in range(attempts):

@@ -122,11 +122,20 @@ class SeparableNLP:
         hb, _ = ca.hessian(lag, zbs)
         fb = ca.sum1(costb) if costb.numel() else ca.SX(0)
         self.boundary = boundary
-        self.boundary_derivatives = ca.Function(
-            "boundary_derivatives", [zbs, I, nu],
-            [_nonzeros(jb), ca.jacobian(gb, I), ca.gradient(fb, zbs), ca.gradient(fb, I),
-             _nonzeros(hb), ca.gradient(lag, I), ca.jacobian(ca.gradient(lag, I), zbs).T,
+        # first order (Jacobian, gradient) and second order (Hessian) apart: each NLP function
+        # evaluates only what it needs
+        self.boundary_first = ca.Function(
+            "boundary_first", [zbs, I],
+            [_nonzeros(jb), ca.jacobian(gb, I), ca.gradient(fb, zbs), ca.gradient(fb, I)], opts)
+        self.boundary_second = ca.Function(
+            "boundary_second", [zbs, I, nu],
+            [_nonzeros(hb), ca.gradient(lag, I), ca.jacobian(ca.gradient(lag, I), zbs).T,
              ca.hessian(lag, I)[0]], opts)
+        # the rows of y that the integrals read, and their Jacobian alone (for the Hessian's
+        # second-order terms through I, which need dI/dw but not the whole point Jacobian)
+        self.integrand_rows = np.unique(Q.tocoo().col % ny) if Q.nnz else np.zeros(0, np.int64)
+        qjac = ca.jacobian(y[self.integrand_rows.tolist()], z)
+        self.point_integrand_jac = ca.Function("point_integrand_jac", [z, c], [_nonzeros(qjac)], opts)
 
         # Where each nonzero lands.
         n = self.n
@@ -139,9 +148,14 @@ class SeparableNLP:
             [_product_map(C_y, point_rows, point_cols, 0),
              _product_map(C_b, br, zb[bc], point_rows.size)],
             constant=C_w)
-        # dI/dw = Q dvec(Y)/dw, the rows of the integrals
+        # dI/dw = Q dvec(Y)/dw: from the whole point Jacobian (jac_g) or from the integrands'
+        # rows alone (hess_lag)
         self.qj_sparsity, self.qj_map, _ = _assemble(
             (nI, nw), point_rows.size, [_product_map(Q, point_rows, point_cols, 0)])
+        qr, qc = np.array(qjac.sparsity().get_triplet()) if qjac.nnz() else (np.zeros(0, int),) * 2
+        q_rows = (self.integrand_rows[qr][:, None] + ny * np.arange(n)[None, :]).T.ravel()
+        _, self.qj_integrand_map, _ = _assemble(  # the same sparsity: Q reads only those rows
+            (nI, nw), q_rows.size, [_product_map(Q, q_rows, Z[qc, :].T.ravel(), 0)])
         hr, hc = np.array(hess.sparsity().get_triplet())
         point_hr, point_hc = Z[hr, :].T.ravel(), Z[hc, :].T.ravel()
         keep = point_hr <= point_hc
@@ -188,8 +202,7 @@ class SeparableNLP:
         C_b = _dm(self.C_b)
         J = ca.vec(self._map(self.point_jac)(Zw, C))
         QJ = ca.sparsity_cast(ca.mtimes(_dm(self.qj_map), J), self.qj_sparsity)  # dI/dw
-        nu0 = ca.MX.zeros(self.C_b.shape[1] + self.n_costs)
-        jb, gb_I, fz, fI, _, _, _, _ = self.boundary_derivatives(zb, I, nu0)
+        jb, gb_I, fz, fI = self.boundary_first(zb, I)
         jac_nz = ca.mtimes(_dm(self.jac_map), ca.vertcat(J, jb)) + ca.DM(self.jac_const)
         jac = ca.sparsity_cast(jac_nz, self.jac_sparsity)
         if self.n_integrals:
@@ -204,7 +217,7 @@ class SeparableNLP:
         self.jac_g = ca.Function("nlp_jac_g", [w, p], [g, jac], ["x", "p"], ["g", "jac_g_x"])
 
         nu = ca.vertcat(ca.mtimes(C_b.T, lam_g), ca.repmat(lam_f, self.n_costs, 1))
-        _, _, _, _, hb, lag_I, h_zI, h_II = self.boundary_derivatives(zb, I, nu)
+        hb, lag_I, h_zI, h_II = self.boundary_second(zb, I, nu)
         mu = ca.mtimes(_dm(self.C_y.T), lam_g)
         if self.n_integrals:
             mu = mu + ca.mtimes(_dm(self.Q.T), lag_I)
@@ -213,6 +226,9 @@ class SeparableNLP:
         hess = ca.sparsity_cast(ca.mtimes(_dm(self.hess_map), ca.vertcat(H, hb)), self.hess_sparsity)
         if self.n_integrals:
             # second-order terms of the boundary through the integrals
+            QJ = ca.sparsity_cast(ca.mtimes(_dm(self.qj_integrand_map),
+                                            ca.vec(self._map(self.point_integrand_jac)(Zw, C))),
+                                  self.qj_sparsity)
             cross = ca.mtimes(ca.mtimes(scatter, h_zI), QJ)
             hess = hess + ca.triu(cross + cross.T + ca.mtimes(QJ.T, ca.mtimes(h_II, QJ)))
         self.hess_lag = ca.Function("nlp_hess_l", [w, p, lam_f, lam_g], [hess],

@@ -11,6 +11,7 @@ from typing import Callable
 
 import rclpy
 from rclpy._rclpy_pybind11 import RCLError
+from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 
 from treadgait_ros.errors import TreadgaitError
@@ -45,8 +46,6 @@ def flush(publishers, timeout_s: float = 2.0) -> None:
     """Wait (at most timeout_s each) until every subscriber acknowledged what these reliable
     publishers sent, so the last messages are not lost when the node goes away. Nothing to
     wait for once interrupted (the context is shut down)."""
-    from rclpy.duration import Duration
-
     if not rclpy.ok():
         return
     for publisher in publishers:

@@ -21,7 +21,7 @@ from treadgait_ros.metrics.gait_cycle import ANGLES, curve_rmse
 from treadgait_ros.problems.gait_cycle import change_frame, full_stride, reference_guess
 from treadgait_ros.problems.gait_problem import Surface, predictive_problem, tracking_problem
 from treadgait_ros.problems.gait_settings import GaitSettings
-from treadgait_ros.problems.gait_strategy import choose, descend
+from treadgait_ros.problems.gait_strategy import choose, converged, descend
 from treadgait_ros.problems.gait_structure import SIDES, GaitStructure, gait_structure
 from treadgait_ros.problems.naming import speed_path, value_path
 
@@ -213,12 +213,8 @@ class GaitPredictor:
             moved = to_surface(half, self.model, self.structure, surface)
             if not half.success:
                 moved.multipliers = {}
-            polished = self.problem("predictive", surface.kind).solve(
-                surface, moved, self.options, report(f"predictive {chosen.start}: in the {surface.kind} frame"))
-            chosen.phases.append((f"{surface.kind} frame", polished.status, int(polished.iterations)))
-            polished.iterations += half.iterations
-            polished.solve_time_s += half.solve_time_s
-            chosen.solution = half = polished
+            half = chosen.run_phase(f"{surface.kind} frame", self.problem("predictive", surface.kind),
+                                    surface, moved, self.options, report)
         stride, outputs, measures = measure(self.model, self.settings, half, surface)
         result = GaitResult(surface, half, stride, outputs, measures,
                             None if tracking is None else to_surface(tracking, self.model,
@@ -236,17 +232,17 @@ class GaitPredictor:
         """How hard the strategy looked: every start, the chosen one, how many converged, the
         spread of the converged optima (objective range, largest joint-angle RMSE to the chosen
         one over the gait cycle, deg; the other starts measured in the frame they were solved in)."""
-        converged = [o for o in outcomes if o.solution.success]
+        done = converged(outcomes)
         rmse = 0.0
-        for o in converged:
+        for o in done:
             if o is not chosen:
                 other = GaitResult(frame, o.solution,
                                    *measure(self.model, self.settings, o.solution, frame))
                 d = curve_rmse(self.model, other, result)
                 rmse = max(rmse, *(d[name] for name in ANGLES))
-        objectives = [o.solution.objective for o in converged]
+        objectives = [o.solution.objective for o in done]
         return {"starts": [o.summary() for o in outcomes], "chosen_start": chosen.start,
-                "starts_tried": len(outcomes), "starts_converged": len(converged),
+                "starts_tried": len(outcomes), "starts_converged": len(done),
                 "objective_range": [min(objectives), max(objectives)] if objectives else None,
                 "max_joint_rmse_to_chosen_deg": float(rmse)}
 

@@ -33,6 +33,19 @@ class StartOutcome:
     solution: Solution
     phases: list
 
+    def run_phase(self, phase: str, problem, surface, start: Solution, options: SolverOptions,
+                  report) -> Solution:
+        """Solve `problem` from `start` as this start's next phase; its solution becomes this
+        start's, with the iterations and solve time of all phases so far."""
+        before = (sum(p[2] for p in self.phases),
+                  self.solution.solve_time_s if self.phases else 0.0)
+        solution = problem.solve(surface, start, options, report(f"predictive {self.start}: {phase}"))
+        self.phases.append((phase, solution.status, int(solution.iterations)))
+        solution.iterations = int(before[0] + solution.iterations)
+        solution.solve_time_s = float(before[1] + solution.solve_time_s)
+        self.solution = solution
+        return solution
+
     def summary(self) -> dict:
         """JSON-ready facts of this start."""
         s = self.solution
@@ -69,24 +82,21 @@ def descend(problem, surface, start: Solution, name: str, options: SolverOptions
     its primal-dual point whether or not it converged (at 1.8 m/s, 50 intervals: from an
     iterate stopped at 1500 iterations, 20 exact iterations to 0.0346 with its multipliers,
     105 to 0.0567 without)."""
-    phases = []
-    solution = start
-    total_iterations, total_time = 0, 0.0
+    outcome = StartOutcome(name, start, [])
     if name.endswith("limited_memory"):
         lm = replace(options, max_iter=int(limited_memory_iterations),
                      extra={**options.extra, **LIMITED_MEMORY})
-        solution = problem.solve(surface, start, lm, report(f"predictive {name}: limited-memory"))
-        phases.append(("limited-memory", solution.status, int(solution.iterations)))
-        total_iterations += solution.iterations
-        total_time += solution.solve_time_s
-    solution = problem.solve(surface, solution, options, report(f"predictive {name}: exact Hessian"))
-    phases.append(("exact Hessian", solution.status, int(solution.iterations)))
-    solution.iterations = int(total_iterations + solution.iterations)
-    solution.solve_time_s = float(total_time + solution.solve_time_s)
-    return StartOutcome(name, solution, phases)
+        outcome.run_phase("limited-memory", problem, surface, start, lm, report)
+    outcome.run_phase("exact Hessian", problem, surface, outcome.solution, options, report)
+    return outcome
+
+
+def converged(outcomes: list[StartOutcome]) -> list[StartOutcome]:
+    """The starts that converged to a finite objective."""
+    return [o for o in outcomes if o.solution.success and np.isfinite(o.solution.objective)]
 
 
 def choose(outcomes: list[StartOutcome]) -> StartOutcome:
     """The converged start of lowest objective (the first start when none converged)."""
-    converged = [o for o in outcomes if o.solution.success and np.isfinite(o.solution.objective)]
-    return min(converged, key=lambda o: o.solution.objective) if converged else outcomes[0]
+    done = converged(outcomes)
+    return min(done, key=lambda o: o.solution.objective) if done else outcomes[0]
