@@ -26,13 +26,16 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 
 
-def run_predict(source: Path, out: Path, speed: float, mesh: int, guess: Path | None = None) -> dict:
-    """One predict process from the package in `source`; its measures plus wall time (s) and
-    peak resident memory (MB)."""
+def run_predict(source: Path, out: Path, speed: float, mesh: int, guess: Path | None = None,
+                config: Path | None = None) -> dict:
+    """One predict process from the package in `source` (settings `config`, default its own);
+    its measures plus wall time (s) and peak resident memory (MB)."""
     cmd = [sys.executable, "-m", "treadgait_ros.cli.main", "predict", "--belt-speed", str(speed),
            "--mesh", str(mesh), "--out", str(out), "--json"]
     if guess is not None:
         cmd += ["--guess", str(guess)]
+    if config is not None:
+        cmd += ["--config", str(config)]
     env = dict(os.environ, PYTHONPATH=str(source), MPLBACKEND="Agg")
     start = time.perf_counter()
     proc = subprocess.Popen(cmd, cwd=source, env=env, stdout=subprocess.PIPE,
@@ -52,7 +55,6 @@ def run_predict(source: Path, out: Path, speed: float, mesh: int, guess: Path | 
 def row(name: str, m: dict) -> str:
     return (f"{name:>22} {m['wall_s']:8.1f} {m['peak_rss_mb']:8.0f} "
             f"{m.get('tracking_iterations', 0):>6} {m.get('iterations', 0):>6} "
-            f"{m.get('tracking_solver_build_s', float('nan')):7.1f} "
             f"{m.get('solver_build_s', float('nan')):7.1f} "
             f"{m.get('objective', float('nan')):10.5f} {m.get('step_time_s') or float('nan'):7.3f}"
             f"  {m.get('status')}")
@@ -77,8 +79,7 @@ def main() -> None:
                                           args.mesh)
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
           f"{platform.system()} {platform.release()}; mesh {args.mesh}, {args.speed} m/s treadmill")
-    print(f"{'':>22} {'wall s':>8} {'RSS MB':>8} {'track':>6} {'pred':>6} {'tbuild':>7} "
-          f"{'pbuild':>7} {'objective':>10} {'step s':>7}")
+    print(f"{'':>22} {'wall s':>8} {'RSS MB':>8} {'track':>6} {'pred':>6} {'build':>7} {'objective':>10} {'step s':>7}")
     for name, m in results.items():
         print(row(name, m))
     ours = results["ours"]

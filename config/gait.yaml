@@ -32,10 +32,11 @@ treadgait_gait:
       lumbar: [0.0, 20.0]
     speed_bound: 20.0                                  # |coordinate speed| in rad/s or m/s
     strategy:                                          # how a prediction looks for its optimum (problems/gait_strategy.py)
-      starts: [tracking_limited_memory, tracking]      # cold: each a prediction; the lowest converged objective is kept
-      limited_memory_iterations: 600                   # cap of a limited-memory descent; the exact polish starts from its last point
-      warm_starts: [guess]                             # from a given guess (--guess, the planner's neighbour)
+      starts: [reference_limited_memory]               # cold: each a prediction; the lowest converged objective is kept.
+                                                       # Origins reference / tracking, descent exact or <origin>_limited_memory
+      limited_memory_iterations: 150                   # cap of a limited-memory descent; the exact polish starts from its last point
+      warm_starts: [guess_limited_memory]              # from a given guess (--guess, the planner's neighbour); the exact
+                                                       # descent from a neighbour's optimum left its basin (1.3 m/s from 1.2: 0.0371, 2x)
       solve_frame: overground                          # tracking and starts are solved in this frame, the optimum moved into the
-                                                       # requested one and polished there (tracking: ~100 IPOPT iterations overground,
-                                                       # 336-506 on the belt; one frame for both surfaces: one optimum)
+                                                       # requested one and polished there (one frame for both surfaces: one optimum)
     grf_threshold: 20.0                                # N, vertical GRF above which a foot is on the ground

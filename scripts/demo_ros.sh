@@ -6,13 +6,13 @@
 # three speeds, stops the nodes with SIGINT, validates the bag (treadgait bag-validate) and plots.
 # Results in ${OUT:-out/demo}: bag/ (open bag/*.mcap in Foxglove: 3D panel, /robot_description,
 # frame "treadmill"), gait.png, timeline.png, validation.txt and the nodes' logs.
-#   INTERVALS   planner mesh intervals (default 10: a few minutes on 2 cores)
+#   INTERVALS   planner mesh intervals (default 50, the validated mesh: about 4 minutes on 2 cores)
 #   CACHE       planner solution cache (default $OUT/cache; delete it to solve everything again)
 #   SKIP_SETUP  set to 1 to skip scripts/setup.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT=${OUT:-out/demo}
-INTERVALS=${INTERVALS:-10}
+INTERVALS=${INTERVALS:-50}
 CACHE=${CACHE:-$OUT/cache}
 SPEEDS=(0.700 1.200 1.800)    # the stages of config/schedules/speeds_0.7_1.2_1.8.yaml
 SOLVE_TIMEOUT=${SOLVE_TIMEOUT:-600}   # s after the schedule's end to wait for the last gait
@@ -52,13 +52,13 @@ PIDS+=($!)
   >"$OUT/planner.log" 2>&1 &
 PIDS+=($!)
 wait_for_line "$OUT/planner.log" "[planner]: planner for" 60
-echo "[demo] planner warming up at ${SPEEDS[0]} m/s (solver build, tracking, prediction; instant when cached)"
+echo "[demo] planner warming up at ${SPEEDS[0]} m/s (solver build, cold prediction; instant when cached)"
 wait_for_line "$OUT/planner.log" "[planner]: playing ${SPEEDS[0]} m/s" "$SOLVE_TIMEOUT"
 .venv/bin/protocol --ros-args --params-file config/protocol.yaml -p exit_on_finish:=true -p start_delay:=2.0 \
   >"$OUT/protocol.log" 2>&1 &
 PROTOCOL=$!
 PIDS+=($PROTOCOL)
-echo "[demo] running the schedule (about 66 s); planner progress in $OUT/planner.log"
+echo "[demo] running the schedule (about 180 s); planner progress in $OUT/planner.log"
 wait "$PROTOCOL"
 grep -F "finished at" "$OUT/protocol.log"
 for speed in "${SPEEDS[@]}"; do

@@ -82,7 +82,7 @@ def test_strategy_fields_are_checked(tmp_path, solved, capsys):
     """The chosen objective must be the published measure's, and a converged solution must have
     had a converged start."""
     _, fields = solved
-    assert fields["starts_tried"] >= 2 and 1 <= fields["starts_converged"] <= fields["starts_tried"]
+    assert fields["starts_tried"] >= 1 and 1 <= fields["starts_converged"] <= fields["starts_tried"]
     bag = write_bag(tmp_path / "bag", [{**fields, "objective": fields["objective"] * 1.01},
                                        {**fields, "starts_converged": 0}])
     assert treadgait(["bag-validate", str(bag), "--json"]) == 1

@@ -172,6 +172,14 @@ def test_progress_reports_every_iteration_and_can_stop():
     assert "Stop" in stopped.status
 
 
+def test_a_failing_progress_report_is_raised_not_swallowed():
+    def broken(info, unexpected):  # a report with the wrong signature
+        return False
+
+    with pytest.raises(TypeError, match="unexpected"):
+        solve(brachistochrone(), Method("hermite-simpson", 20), progress=broken)
+
+
 def test_failure_keeps_the_last_iterate():
     ocp = OptimalControlProblem("impossible")
     x, v = ca.vertsplit(ocp.add_states(["x", "v"], initial=[0.0, 0.0], final=[10.0, 0.0]))

@@ -22,7 +22,7 @@ from treadgait_ros.problems.gait_structure import gait_structure
 from treadgait_ros.problems.naming import activation_path, speed_path, value_path
 
 SETTINGS = load_gait_settings().with_overrides(intervals=COARSE_INTERVALS)
-BASE = f"treadmill {COARSE_SPEED:g}"          # conftest's coarse gait, predicted from tracking
+BASE = f"treadmill {COARSE_SPEED:g}"          # conftest's coarse gait, predicted cold
 GROUND = f"overground {COARSE_SPEED:g}"
 
 
@@ -33,7 +33,7 @@ def model(coarse_gait):
 
 @pytest.fixture(scope="module")
 def runs(coarse_gait):
-    """Treadmill at COARSE_SPEED from tracking (conftest); 0.7 and 1.8 m/s and overground at
+    """Treadmill at COARSE_SPEED, cold (conftest); 0.7 and 1.8 m/s and overground at
     COARSE_SPEED from it."""
     settings, model, base = coarse_gait
     predictor = GaitPredictor(model, settings)
@@ -47,7 +47,6 @@ def runs(coarse_gait):
 def test_every_prediction_converges(runs):
     for label, r in runs.items():
         assert r.measures["converged"], (label, r.measures["status"])
-    assert runs[BASE].measures["tracking_converged"]
 
 
 def test_average_com_speed_relative_to_ground(runs):
@@ -141,7 +140,7 @@ def test_cli_predict_from_a_guess(tmp_path, runs):
                 "belt_speed_mps"):
         assert key in m, key
     assert m["converged"] and m["belt_speed_mps"] == 1.3
-    assert "[treadmill 1.3 m/s predictive guess: exact Hessian] iteration" in proc.stderr
+    assert "[treadmill 1.3 m/s predictive guess_limited_memory: limited-memory] iteration" in proc.stderr
     stride = read_sto(out / "stride.sto")
     assert "/jointset/hip_r/hip_flexion_r/value" in stride.columns
     assert stride.time[-1] == pytest.approx(2 * m["step_time_s"], rel=0.02)

@@ -10,17 +10,27 @@ from conftest import COARSE_SPEED
 from treadgait_ros.metrics.gait_cycle import ANGLES, curve_rmse
 from treadgait_ros.problems.gait_prediction import GaitPredictor
 from treadgait_ros.problems.gait_problem import Surface
-from treadgait_ros.problems.gait_strategy import check_starts, first_starts
+from treadgait_ros.problems.gait_strategy import COLD_ORIGINS, check_starts, first_starts, origin
 from treadgait_ros.errors import InputError
 from treadgait_ros.problems.gait_settings import load_gait_settings
 from treadgait_ros.settings import default_parameters
 
 
-def test_chosen_start_is_the_lowest_converged(coarse_gait):
-    settings, _, result = coarse_gait
+MANY_STARTS = ("reference_limited_memory", "tracking_limited_memory", "tracking", "reference")
+
+
+@pytest.fixture(scope="module")
+def many_starts(coarse_gait):
+    """(settings, result): the coarse treadmill prediction from four cold starts."""
+    settings, model, _ = coarse_gait
+    settings = settings.with_overrides(starts=MANY_STARTS)
+    return settings, GaitPredictor(model, settings).predict(Surface("treadmill", COARSE_SPEED))
+
+
+def test_chosen_start_is_the_lowest_converged(many_starts):
+    settings, result = many_starts
     m = result.measures
-    assert [s["start"] for s in m["starts"]] == list(settings.starts)
-    assert len(m["starts"]) >= 2                        # the default strategy looks more than once
+    assert [s["start"] for s in m["starts"]] == list(MANY_STARTS)
     converged = [s for s in m["starts"] if s["converged"]]
     assert m["starts_converged"] == len(converged) >= 1
     best = min(converged, key=lambda s: s["objective"])
@@ -37,6 +47,16 @@ def test_chosen_start_is_the_lowest_converged(coarse_gait):
     assert m["solve_frame"] == "overground"
     assert [s for s in m["starts"] if s["start"] == m["chosen_start"]][0]["phases"][-1]["phase"] == \
         "treadmill frame"
+    # a start from the tracking solution pays the tracking, and the result carries it
+    assert m["tracking_converged"] and result.tracking is not None
+
+
+def test_starts_from_the_reference_need_no_tracking(coarse_gait):
+    """The default cold start begins at the reference motion itself: no tracking is solved."""
+    settings, _, result = coarse_gait
+    assert settings.starts == ("reference_limited_memory",)
+    assert result.tracking is None and "tracking_iterations" not in result.measures
+    assert result.measures["chosen_start"] == "reference_limited_memory"
 
 
 @pytest.fixture(scope="module")
@@ -72,6 +92,9 @@ def test_bad_strategies_are_refused():
         check_starts(["tracking", "random"])
     with pytest.raises(InputError, match="at least one start"):
         check_starts([])
+    with pytest.raises(InputError, match="start 'guess_limited_memory' begins at 'guess'"):
+        check_starts(["reference", "guess_limited_memory"], origins=COLD_ORIGINS)
+    assert origin("tracking_limited_memory") == "tracking" and origin("reference") == "reference"
     with pytest.raises(InputError, match="from 1 to 2.*got 3"):
         first_starts(("tracking", "guess"), 3)
     with pytest.raises(InputError, match="got 0"):
@@ -82,6 +105,7 @@ def test_bad_strategies_are_refused():
     ("limited_memory_iterations", 0, "limited_memory_iterations must be a positive integer, got 0"),
     ("solve_frame", "moon", "solve_frame must be 'treadmill' or 'overground', got 'moon'"),
     ("starts", ["tracking", "dice"], "unknown start 'dice'"),
+    ("starts", ["guess"], "strategy.starts: start 'guess' begins at 'guess'"),
 ])
 def test_bad_strategy_settings_name_the_value(field, value, message):
     params = default_parameters("gait.yaml", "treadgait_gait")

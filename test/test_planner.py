@@ -218,7 +218,8 @@ def test_sigint_during_a_solve_stops_promptly_without_a_cache_entry(tmp_path, pr
     folder = tmp_path / "empty_cache"
     planner = start_planner(tmp_path, folder)
     command(probe, 1.1)
-    planner.wait_for_output("solving 1.100 m/s: tracking (overground) iteration 25", timeout=90.0)
+    planner.wait_for_output("solving 1.100 m/s: predictive reference_limited_memory: limited-memory iteration 25",
+                           timeout=90.0)
     sent = time.monotonic()
     assert planner.stop(signal.SIGINT, timeout=30.0) == 0, planner.output()
     assert time.monotonic() - sent < 10.0 and "[planner]: stopped" in planner.output()

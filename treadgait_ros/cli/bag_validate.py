@@ -6,12 +6,14 @@ metrics.gait, then compared with the measures and GRFs the planner published. A 
 |recomputed - published| <= atol + rtol |published| (in the measure's own unit: s, m, BW, deg,
 m/s; N for GRFs). Exit 0 when everything agrees, 1 otherwise, 2 for bad input (no such bag, no
 solutions, another model). Needs no ROS: the message types come from the bag's own schemas.
+It also says, for each stage of the recorded belt-speed commands, whether its gait was published
+before the stage ended (metrics/stage_timing; reported, not part of the exit code).
 """
 from __future__ import annotations
 
 import argparse
 import json
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
@@ -21,7 +23,8 @@ from treadgait_ros.collocation import Solution
 from treadgait_ros.errors import InputError
 from treadgait_ros.metrics.gait import GAIT_MEASURES, gait_measures
 from treadgait_ros.models import ModelEdits, load_model
-from treadgait_ros.nodes import SOLUTION_TOPIC
+from treadgait_ros.metrics.stage_timing import stage_timing
+from treadgait_ros.nodes import BELT_SPEED_TOPIC, SOLUTION_TOPIC
 from treadgait_ros.planning.cache import model_id
 from treadgait_ros.problems.gait_prediction import stride_data, stride_outputs
 from treadgait_ros.problems.gait_settings import load_gait_settings
@@ -139,37 +142,44 @@ def compare(gait: RecordedGait, rtol: float, atol: float) -> list[tuple[str, flo
     return rows
 
 
-def _plots(model, gaits: list[RecordedGait], bag: Path, folder: Path) -> list[Path]:
+def _plots(model, gaits: list[RecordedGait], bag: Path, t0: float, series: dict,
+           folder: Path) -> list[Path]:
     """gait.png (the last solution of each speed) and timeline.png (commands, GRF playback)."""
     from treadgait_ros.plotting.gait_figure import gait_figure
 
     folder.mkdir(parents=True, exist_ok=True)
     latest = {f"{g.speed:.3f} m/s": g for g in gaits}
     paths = [gait_figure(model, latest, folder / "gait.png", title=f"Recorded gait solutions, {bag.name}")]
-    paths.append(_timeline(bag, gaits, model.total_mass * -model.gravity[1], folder / "timeline.png"))
+    paths.append(_timeline(t0, series, gaits, folder / "timeline.png"))
     return paths
 
 
-def _timeline(bag: Path, gaits: list[RecordedGait], body_weight: float, path: Path) -> Path:
+def _series(bag: Path, body_weight: float) -> tuple[float, dict[str, list]]:
+    """The recording's first log time [s since epoch] and, per topic, (s since then, value):
+    belt-speed commands [m/s] and the played vertical GRF of each foot [BW]."""
+    reader = BagReader(bag)
+    messages = reader.read_all()
+    store = bag_typestore(reader)
+    t0 = min(m.log_time_ns for m in messages) * 1e-9
+    series: dict[str, list] = {BELT_SPEED_TOPIC: [], "/grf/left": [], "/grf/right": []}
+    for m in messages:
+        if m.topic in series:
+            msg = store.deserialize_cdr(m.data, m.type_name)
+            value = msg.data if m.topic == BELT_SPEED_TOPIC else msg.wrench.force.z / body_weight
+            series[m.topic].append((m.log_time_ns * 1e-9 - t0, value))
+    return t0, series
+
+
+def _timeline(t0: float, series: dict, gaits: list[RecordedGait], path: Path) -> Path:
     """Belt-speed commands, published solutions and the played vertical GRFs over the recording."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    reader = BagReader(bag)
-    messages = reader.read_all()
-    store = bag_typestore(reader)
-    t0 = min(m.log_time_ns for m in messages) * 1e-9
-    series: dict[str, list] = {"/treadmill/belt_speed_cmd": [], "/grf/left": [], "/grf/right": []}
-    for m in messages:
-        if m.topic in series:
-            msg = store.deserialize_cdr(m.data, m.type_name)
-            value = msg.data if m.topic.startswith("/treadmill") else msg.wrench.force.z / body_weight
-            series[m.topic].append((m.log_time_ns * 1e-9 - t0, value))
     fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(11.0, 6.0))
-    if series["/treadmill/belt_speed_cmd"]:
-        top.plot(*zip(*series["/treadmill/belt_speed_cmd"]), label="belt-speed command")
+    if series[BELT_SPEED_TOPIC]:
+        top.plot(*zip(*series[BELT_SPEED_TOPIC]), label="belt-speed command")
     top.plot([g.log_time_s - t0 for g in gaits], [g.speed for g in gaits], "o", label="gait solution published")
     top.set_ylabel("belt speed (m/s)")
     top.legend()
@@ -205,10 +215,13 @@ def run(args) -> int:
                        "worst": max(rows, key=lambda r: abs(r[1] - r[2]) if r[2] is not None else np.inf)[0],
                        "rows": rows})
     agrees = all(r["agrees"] for r in report)
-    plots = _plots(model, gaits, args.bag, args.plots) if args.plots else []
+    t0, series = _series(args.bag, model.total_mass * -model.gravity[1])
+    timing = stage_timing(series[BELT_SPEED_TOPIC], [(g.log_time_s - t0, g.speed) for g in gaits])
+    plots = _plots(model, gaits, args.bag, t0, series, args.plots) if args.plots else []
     if args.json:
         print(json.dumps({"bag": str(args.bag), "solutions": len(gaits), "agrees": agrees, "rtol": args.rtol,
                           "atol": args.atol, "plots": [str(p) for p in plots],
+                          "stages": [{**asdict(t), "in_time": t.in_time, "wait_s": t.wait_s} for t in timing],
                           "results": [{**r, "rows": [dict(zip(("name", "recomputed", "published", "agrees"), row))
                                                      for row in r["rows"]]} for r in report]}))
     else:
@@ -220,6 +233,9 @@ def run(args) -> int:
             for name, mine, theirs, ok in r["rows"]:
                 if not ok:
                     print(f"    {name}: recomputed {mine:.9g}, published {theirs}")
+        for t in timing:
+            print(f"  stage {t.speed:.3f} m/s, {t.start_s:.1f}-{t.end_s:.1f} s: " +
+                  (f"gait ready {t.wait_s:.1f} s after it began" if t.in_time else "NO gait before it ended"))
         for p in plots:
             print(f"  wrote {p}")
     return 0 if agrees else 1

@@ -113,7 +113,6 @@ class SeparableNLP:
         self.point = point
         self.point_jac = ca.Function("point_jac", [z, c], [_nonzeros(jac)], opts)
         self.point_hess = ca.Function("point_hess", [z, c, mu], [_nonzeros(hess)], opts)
-        self.point_vjp = ca.Function("point_vjp", [z, c, mu], [ca.jtimes(y, z, mu, True)], opts)
         zbs, I = ca.SX.sym("zb", zb.size), ca.SX.sym("I", nI)
         gb, costb = boundary(zbs, I)
         nu = ca.SX.sym("nu", ngb + costb.numel())
@@ -131,11 +130,16 @@ class SeparableNLP:
             "boundary_second", [zbs, I, nu],
             [_nonzeros(hb), ca.gradient(lag, I), ca.jacobian(ca.gradient(lag, I), zbs).T,
              ca.hessian(lag, I)[0]], opts)
-        # the rows of y that the integrals read, and their Jacobian alone (for the Hessian's
-        # second-order terms through I, which need dI/dw but not the whole point Jacobian)
+        # the rows of y that the integrals read, their Jacobian alone (for the Hessian's
+        # second-order terms through I, which need dI/dw but not the whole point Jacobian) and
+        # their vector-Jacobian product (for the objective's gradient through I)
         self.integrand_rows = np.unique(Q.tocoo().col % ny) if Q.nnz else np.zeros(0, np.int64)
-        qjac = ca.jacobian(y[self.integrand_rows.tolist()], z)
+        yq = y[self.integrand_rows.tolist()]
+        qjac = ca.jacobian(yq, z)
         self.point_integrand_jac = ca.Function("point_integrand_jac", [z, c], [_nonzeros(qjac)], opts)
+        muq = ca.SX.sym("muq", yq.numel())
+        self.point_integrand_vjp = ca.Function("point_integrand_vjp", [z, c, muq],
+                                               [ca.jtimes(yq, z, muq, True)], opts)
 
         # Where each nonzero lands.
         n = self.n
@@ -210,7 +214,8 @@ class SeparableNLP:
         grad = ca.mtimes(scatter, fz)
         if self.n_integrals:  # through the integrals: sum_i J_i^T (Q^T df/dI)_i, reverse mode
             mu_f = ca.reshape(ca.mtimes(_dm(self.Q.T), fI), self.point.size1_out(0), self.n)
-            vjp = ca.vec(self._map(self.point_vjp)(Zw, C, mu_f))
+            mu_f = mu_f[self.integrand_rows.tolist(), :]
+            vjp = ca.vec(self._map(self.point_integrand_vjp)(Zw, C, mu_f))
             grad = grad + ca.mtimes(_dm(self.point_scatter), vjp)
         self.grad_f = ca.Function("nlp_grad_f", [w, p], [f, ca.densify(grad)],
                                   ["x", "p"], ["f", "grad_f_x"])

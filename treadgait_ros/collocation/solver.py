@@ -74,7 +74,8 @@ class ConvergenceError(TreadgaitError):
 
 class _IterationCallback(ca.Callback):
     """CasADi iteration callback: computes the constraint violation and calls `report`
-    (set before each solve). A report that returns True asks IPOPT to stop."""
+    (set before each solve). A report that returns True asks IPOPT to stop; one that raises
+    stops it too, and its exception is raised again after the solve (`error`)."""
 
     def __init__(self, nx: int, ng: int, lbg, ubg):
         ca.Callback.__init__(self)
@@ -86,6 +87,7 @@ class _IterationCallback(ca.Callback):
     def reset(self, report: Callable[[IterationInfo], bool | None] | None) -> None:
         """Start counting again, reporting to `report` (None: nobody)."""
         self.report = report
+        self.error: BaseException | None = None
         self.iteration = 0
         self.start = time.perf_counter()
 
@@ -123,7 +125,11 @@ class _IterationCallback(ca.Callback):
             elapsed_s=time.perf_counter() - self.start,
         )
         self.iteration += 1
-        return [1 if self.report(info) else 0]
+        try:
+            return [1 if self.report(info) else 0]
+        except BaseException as err:  # CasADi would swallow it: keep it for the caller
+            self.error = err
+            return [1]
 
 
 def _solver(tr: Transcription, options: SolverOptions, warm: bool):
@@ -131,9 +137,7 @@ def _solver(tr: Transcription, options: SolverOptions, warm: bool):
     key = (repr(options), warm)
     if key not in tr.solvers:
         callback = _IterationCallback(tr.w.numel(), tr.g.numel(), tr.lbg, tr.ubg)
-        ipopt = options.ipopt()
-        if warm:
-            ipopt.update(WARM_START)
+        ipopt = {**WARM_START, **options.ipopt()} if warm else options.ipopt()  # options win
         opts = {"ipopt": ipopt, "print_time": False, "error_on_fail": False,
                 "iteration_callback": callback, **tr.nlp.solver_options()}
         nlp = {"x": tr.w, "f": tr.objective, "g": tr.g}
@@ -152,10 +156,13 @@ def solve_transcription(tr: Transcription, guess: Solution | None = None,
     built = time.perf_counter()
     solver, callback = _solver(tr, options, warm is not None)
     build_time = time.perf_counter() - built
+    tr.build_time_s += build_time
     callback.reset(progress)
     start = time.perf_counter()
     result = solver(x0=w0, lbx=tr.lbw, ubx=tr.ubw, lbg=tr.lbg, ubg=tr.ubg, **(warm or {}))
     elapsed = time.perf_counter() - start
+    if callback.error is not None:
+        raise callback.error
     stats = solver.stats()
     w = np.asarray(result["x"]).ravel()
     sol = tr.to_solution(w)

@@ -10,9 +10,11 @@ is separable, so its derivatives come from one point's and the boundary's
 from __future__ import annotations
 
 import hashlib
+import time
 from dataclasses import dataclass
 
 import casadi as ca
+
 import numpy as np
 import scipy.sparse as sp
 
@@ -59,6 +61,7 @@ class Transcription:
     """The NLP of one problem on one mesh; builds once, solves many times."""
 
     def __init__(self, ocp: OptimalControlProblem, method: Method, threads: int | None = None):
+        built = time.perf_counter()
         ocp.check()
         self.threads = default_threads() if threads is None else int(threads)
         self.ocp, self.method = ocp, method
@@ -79,6 +82,9 @@ class Transcription:
         self.implicit = ocp.implicit_state_names()
         self.solvers: dict = {}  # built IPOPT solvers by options (see solver._solver)
         self._build()
+        # s spent building: this NLP and its derivatives (once), its IPOPT solvers (added by
+        # solver.solve_transcription as each is built)
+        self.build_time_s = time.perf_counter() - built
 
     # ---- layout of the unknowns --------------------------------------------------------------
     def _layout(self):

@@ -3,7 +3,7 @@
 Requests coalesce: a new command replaces the pending one (only the latest command is solved
 next), and it waits `settle` s without a newer command before it starts (a ramp of commands is
 not solved step by step). Kept requests (service calls) are never replaced and go first. Each
-solve is warm-started from the nearest cached solution (none: the tracking problem first); a
+solve is warm-started from the nearest cached solution (none: the strategy's cold starts); a
 converged one is cached. Results, failures and progress go to callbacks, called from the thread.
 """
 from __future__ import annotations
@@ -22,8 +22,9 @@ from treadgait_ros.problems.gait_problem import Surface
 @dataclass(frozen=True)
 class Progress:
     """What the worker does: state 'idle' | 'waiting' | 'solving'; the speed [m/s] being solved
-    (or waited for), stage ('tracking' | 'predictive'), iteration, objective, infeasibility,
-    seconds since the solve started, speed of the warm start (None: from tracking)."""
+    (or waited for), stage (the predictor's stage label: cold, 'predictive reference_limited_memory:
+    limited-memory', ...), iteration, objective, infeasibility, seconds since the solve started,
+    speed of the warm start (None: cold)."""
 
     state: str = "idle"
     speed: float | None = None
@@ -140,13 +141,13 @@ class SolveWorker:
                                        f"{plan.measures['iterations']} iterations); not cached")
 
     def _solve(self, speed: float) -> GaitPlan | None:
-        """One prediction at speed, warm-started from the nearest cached solution (none: from the
-        tracking solution); None if stopped meanwhile."""
+        """One prediction at speed, warm-started from the nearest cached solution (none: cold,
+        by the strategy's starts); None if stopped meanwhile."""
         guess = self.cache.nearest(speed)
         guess_speed = guess.speed if guess is not None else None
         with self._lock:
             self._started = time.monotonic()
-            self._set(Progress("solving", speed, "tracking" if guess is None else "predictive",
+            self._set(Progress("solving", speed, "cold" if guess is None else "predictive",
                                guess_speed=guess_speed))
 
         def report(stage, info):

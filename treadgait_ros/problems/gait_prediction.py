@@ -21,7 +21,7 @@ from treadgait_ros.metrics.gait_cycle import ANGLES, curve_rmse
 from treadgait_ros.problems.gait_cycle import change_frame, full_stride, reference_guess
 from treadgait_ros.problems.gait_problem import Surface, predictive_problem, tracking_problem
 from treadgait_ros.problems.gait_settings import GaitSettings
-from treadgait_ros.problems.gait_strategy import choose, converged, descend
+from treadgait_ros.problems.gait_strategy import choose, converged, descend, origin
 from treadgait_ros.problems.gait_structure import SIDES, GaitStructure, gait_structure
 from treadgait_ros.problems.naming import speed_path, value_path
 
@@ -144,7 +144,6 @@ def measure(model, settings: GaitSettings, half: Solution, surface: Surface) -> 
         "belt_speed_mps": surface.speed if surface.kind == "treadmill" else 0.0,
         "walking_speed_mps": surface.speed, "surface": surface.kind,
         "mesh_intervals": int(half.meta.get("intervals", settings.intervals)),
-        "solver_build_s": float(half.meta.get("build_time_s", 0.0)),
     })
     return stride, outputs, measures
 
@@ -177,15 +176,24 @@ class GaitPredictor:
                 if kind == "tracking" else predictive_problem(self.model, self.settings, surface_kind))
         return self._problems[key]
 
+    def build_time_s(self) -> float:
+        """s spent so far building this predictor's problems, their derivatives and solvers."""
+        return sum(p.transcription.build_time_s for p in self._problems.values())
+
     def track(self, surface: Surface, progress=None) -> Solution:
-        """The tracking solution on this surface."""
+        """The tracking solution, solved in the frame of settings.solve_frame at surface.speed
+        and moved onto `surface`."""
+        frame = Surface(self.settings.solve_frame, surface.speed)
         start = reference_guess(self.model, self.reference, self.structure,
-                                treadmill=surface.kind == "treadmill")
-        return self.problem("tracking", surface.kind).solve(surface, start, self.options, progress)
+                                treadmill=frame.kind == "treadmill")
+        tracking = self.problem("tracking", frame.kind).solve(frame, start, self.options, progress)
+        return tracking if frame.kind == surface.kind else \
+            to_surface(tracking, self.model, self.structure, surface)
 
     def predict(self, surface: Surface, guess: Solution | None = None, progress=None) -> GaitResult:
-        """The prediction at surface.speed by the strategy of the settings (gait_strategy).
-        The tracking (cold, without a guess) and every start are solved in the frame of
+        """The prediction at surface.speed by the strategy of the settings (gait_strategy):
+        settings.starts without a guess, settings.warm_starts with one. The tracking (when a
+        start begins there) and every start are solved in the frame of
         settings.solve_frame; the chosen optimum is then moved into the requested frame and
         polished there with the exact Hessian (a change of frame keeps an optimum optimal, so
         this takes 0 iterations when it is one), so treadmill and overground reach one optimum.
@@ -196,17 +204,21 @@ class GaitPredictor:
         def report(stage):
             return (lambda info: progress(stage, info)) if progress else None
 
+        built = self.build_time_s()
         frame = Surface(self.settings.solve_frame, surface.speed)
+        starts = self.settings.starts if guess is None else self.settings.warm_starts
         tracking = None
-        if guess is None:
-            tracking = self.track(frame, report(f"tracking ({frame.kind})"))
-            guess, starts = tracking, self.settings.starts
-        else:
-            starts = self.settings.warm_starts
-        start = to_surface(guess, self.model, self.structure, frame)
+        origins = {"guess": guess}
+        if any(origin(name) == "tracking" for name in starts):
+            tracking = origins["tracking"] = self.track(frame, report(f"tracking ({frame.kind})"))
+        if any(origin(name) == "reference" for name in starts):
+            origins["reference"] = reference_guess(self.model, self.reference, self.structure,
+                                                   treadmill=frame.kind == "treadmill")
         problem = self.problem("predictive", frame.kind)
-        outcomes = [descend(problem, frame, start, name, self.options, report,
-                            self.settings.limited_memory_iterations) for name in starts]
+        outcomes = [descend(problem, frame,
+                            to_surface(origins[origin(name)], self.model, self.structure, frame),
+                            name, self.options, report, self.settings.limited_memory_iterations)
+                    for name in starts]
         chosen = choose(outcomes)
         half = chosen.solution
         if frame.kind != surface.kind:
@@ -221,11 +233,11 @@ class GaitPredictor:
                                                                      self.structure, surface))
         measures.update(self._evidence(result, outcomes, chosen, frame))
         measures["solve_frame"] = frame.kind
+        measures["solver_build_s"] = self.build_time_s() - built
         if tracking is not None:
             measures["tracking_converged"] = bool(tracking.success)
             measures["tracking_iterations"] = int(tracking.iterations)
             measures["tracking_solve_time_s"] = float(tracking.solve_time_s)
-            measures["tracking_solver_build_s"] = float(tracking.meta.get("build_time_s", 0.0))
         return result
 
     def _evidence(self, result: GaitResult, outcomes, chosen, frame: Surface) -> dict:

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from treadgait_ros.errors import InputError
-from treadgait_ros.problems.gait_strategy import check_starts
+from treadgait_ros.problems.gait_strategy import COLD_ORIGINS, check_starts
 from treadgait_ros.settings import DATA_DIR, default_parameters
 
 
@@ -34,10 +34,10 @@ class GaitSettings:
     bounds: dict
     speed_bound: float
     grf_threshold: float
-    starts: tuple[str, ...] = ("tracking",)
-    warm_starts: tuple[str, ...] = ("guess",)
+    starts: tuple[str, ...] = ("reference_limited_memory",)
+    warm_starts: tuple[str, ...] = ("guess_limited_memory",)
     solve_frame: str = "overground"
-    limited_memory_iterations: int = 600
+    limited_memory_iterations: int = 150
 
     def with_overrides(self, **changes) -> "GaitSettings":
         """A copy with some fields changed, checked again."""
@@ -57,7 +57,7 @@ class GaitSettings:
         lo, hi = self.speed_limits
         if not (0 <= lo < hi):
             raise InputError(f"speed_limits must satisfy 0 <= lower < upper, got {self.speed_limits}")
-        check_starts(self.starts, "strategy.starts")
+        check_starts(self.starts, "strategy.starts", COLD_ORIGINS)
         if isinstance(self.limited_memory_iterations, bool) or self.limited_memory_iterations < 1:
             raise InputError("strategy.limited_memory_iterations must be a positive integer, "
                              f"got {self.limited_memory_iterations!r}")

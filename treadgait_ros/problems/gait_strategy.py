@@ -1,14 +1,17 @@
 """How every gait prediction looks for its optimum: several starts, each a short chain of IPOPT
 phases, and the lowest converged objective kept, with the evidence of how hard it looked.
 
-A start names where it begins and how it descends (config/gait.yaml, `strategy`):
-- `tracking` / `guess`: the tracking solution (cold) or the given guess, moved into the
-  prediction's frame, then IPOPT with the exact Hessian;
-- `tracking_limited_memory` / `guess_limited_memory`: the same start, first IPOPT with a
-  limited-memory Hessian, then the exact Hessian from its primal-dual point (a polish: it
-  accepts a KKT point in 0 iterations, and says so when it is not one). At 1.2 m/s, 50 Radau
-  intervals, the limited-memory descent from the treadmill tracking guess ended at 0.0172
-  where the exact one ended at 0.0362-0.0407 (2026-12-16).
+A start names where it begins (its origin) and how it descends (config/gait.yaml, `strategy`):
+- origins: `reference` (the reference motion as it is, no solve), `tracking` (the tracking
+  solution of the reference), `guess` (the given guess: --guess, the planner's neighbour);
+- `<origin>`: IPOPT with the exact Hessian from there;
+- `<origin>_limited_memory`: first IPOPT with a limited-memory Hessian for at most
+  `limited_memory_iterations`, then the exact Hessian from its primal-dual point (a polish: it
+  accepts a KKT point in 0 iterations, and says so when it is not one).
+At 50 Radau intervals (2026-12-16) the limited-memory descent capped at 150 iterations, then
+polished, reached 0.00659 / 0.0162 / 0.0346 at 0.7 / 1.2 / 1.8 m/s from the tracking solution,
+where the exact descent from it ended at 0.0415 / 0.0368 / 0.0552; the same from the reference
+itself reached the same optima without the tracking's ~100 iterations.
 Nothing is random: the same inputs give the same answer.
 """
 from __future__ import annotations
@@ -20,7 +23,10 @@ import numpy as np
 from treadgait_ros.collocation import Solution, SolverOptions
 from treadgait_ros.errors import InputError
 
-START_KINDS = ("tracking", "tracking_limited_memory", "guess", "guess_limited_memory")
+ORIGINS = ("reference", "tracking", "guess")
+LIMITED_MEMORY_SUFFIX = "_limited_memory"
+START_KINDS = tuple(o + d for o in ORIGINS for d in ("", LIMITED_MEMORY_SUFFIX))
+COLD_ORIGINS = ("reference", "tracking")
 LIMITED_MEMORY = {"hessian_approximation": "limited-memory"}
 
 
@@ -55,14 +61,23 @@ class StartOutcome:
                 "phases": [{"phase": p, "status": st, "iterations": it} for p, st, it in self.phases]}
 
 
-def check_starts(starts, what: str = "strategy.starts") -> tuple[str, ...]:
-    """The start names if each is known and there is at least one, else InputError."""
+def origin(start: str) -> str:
+    """Where a start begins: 'reference', 'tracking' or 'guess'."""
+    return start[:-len(LIMITED_MEMORY_SUFFIX)] if start.endswith(LIMITED_MEMORY_SUFFIX) else start
+
+
+def check_starts(starts, what: str = "strategy.starts", origins=ORIGINS) -> tuple[str, ...]:
+    """The start names if each is known, begins at one of `origins`, and there is at least
+    one; else InputError naming the offending start."""
     starts = tuple(str(s) for s in starts)
     if not starts:
         raise InputError(f"{what} must name at least one start")
     for s in starts:
         if s not in START_KINDS:
             raise InputError(f"{what}: unknown start {s!r}; known: {', '.join(START_KINDS)}")
+        if origin(s) not in origins:
+            raise InputError(f"{what}: start {s!r} begins at {origin(s)!r}, which this list "
+                             f"cannot have (it can begin at: {', '.join(origins)})")
     return starts
 
 
@@ -83,7 +98,7 @@ def descend(problem, surface, start: Solution, name: str, options: SolverOptions
     iterate stopped at 1500 iterations, 20 exact iterations to 0.0346 with its multipliers,
     105 to 0.0567 without)."""
     outcome = StartOutcome(name, start, [])
-    if name.endswith("limited_memory"):
+    if name.endswith(LIMITED_MEMORY_SUFFIX):
         lm = replace(options, max_iter=int(limited_memory_iterations),
                      extra={**options.extra, **LIMITED_MEMORY})
         outcome.run_phase("limited-memory", problem, surface, start, lm, report)

@@ -50,9 +50,11 @@ def run_study(block_model, block_study: BlockStudy, gait_model, settings: GaitSe
         out.treadmill[speed] = predictor.predict(Surface("treadmill", speed), out.treadmill[neighbour].half,
                                                  _stage(progress, f"treadmill {speed:g}"))
     out.treadmill = dict(sorted(out.treadmill.items()))
-    tracking_stride, tracking_outputs, tracking_measures = measure(
-        gait_model, settings, mid.tracking, mid.surface)
-    out.tracking = GaitResult(mid.surface, mid.tracking, tracking_stride, tracking_outputs, tracking_measures)
+    tracking = mid.tracking
+    if tracking is None:  # the cold start did not pass through the tracking solution
+        report = _stage(progress, f"treadmill {middle:g}")
+        tracking = predictor.track(mid.surface, (lambda info: report("tracking", info)) if report else None)
+    out.tracking = GaitResult(mid.surface, tracking, *measure(gait_model, settings, tracking, mid.surface))
     ground = Surface("overground", middle)
     out.overground = predictor.predict(ground, None, _stage(progress, "overground"))
     out.overground_from_treadmill = predictor.predict(ground, mid.half,
