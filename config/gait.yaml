@@ -33,7 +33,10 @@ treadgait_gait:
     speed_bound: 20.0                                  # |coordinate speed| in rad/s or m/s
     strategy:                                          # how a prediction looks for its optimum (problems/gait_strategy.py)
       starts: [reference_limited_memory]               # cold: each a prediction; the lowest converged objective is kept.
-                                                       # Origins reference / tracking, descent exact or <origin>_limited_memory
+                                                       # Origins reference / tracking / perturbed, descent exact or
+                                                       # <origin>_limited_memory (problems/gait_strategy.py)
+      seed: 0                                          # the k-th perturbed start of a list draws from seed + k
+      perturbation_deg: 3.0                            # rms of a perturbed start's offset of each joint angle from the reference
       limited_memory_iterations: 150                   # cap of a limited-memory descent; the exact polish starts from its last point
       warm_starts: [guess_limited_memory]              # from a given guess (--guess, the planner's neighbour); the exact
                                                        # descent from a neighbour's optimum left its basin (1.3 m/s from 1.2: 0.0371, 2x)

@@ -8,7 +8,9 @@ import pytest
 
 from conftest import COARSE_SPEED
 from treadgait_ros.metrics.gait_cycle import ANGLES, curve_rmse
+from treadgait_ros.problems.gait_cycle import perturbed, reference_guess
 from treadgait_ros.problems.gait_prediction import GaitPredictor
+from treadgait_ros.problems.naming import value_path
 from treadgait_ros.problems.gait_problem import Surface
 from treadgait_ros.problems.gait_strategy import COLD_ORIGINS, check_starts, first_starts, origin
 from treadgait_ros.errors import InputError
@@ -16,7 +18,8 @@ from treadgait_ros.problems.gait_settings import load_gait_settings
 from treadgait_ros.settings import default_parameters
 
 
-MANY_STARTS = ("reference_limited_memory", "tracking_limited_memory", "tracking", "reference")
+MANY_STARTS = ("reference_limited_memory", "tracking_limited_memory", "tracking", "reference",
+               "perturbed_limited_memory", "perturbed_limited_memory")
 
 
 @pytest.fixture(scope="module")
@@ -34,7 +37,7 @@ def test_chosen_start_is_the_lowest_converged(many_starts):
     converged = [s for s in m["starts"] if s["converged"]]
     assert m["starts_converged"] == len(converged) >= 1
     best = min(converged, key=lambda s: s["objective"])
-    assert m["chosen_start"] == best["start"]
+    assert m["chosen_start"] == best["start"] and m["starts"][m["chosen_index"]] == best
     assert m["objective"] == best["objective"]
     assert m["objective_range"] == [best["objective"], max(s["objective"] for s in converged)]
     assert m["max_joint_rmse_to_chosen_deg"] >= 0.0
@@ -47,6 +50,10 @@ def test_chosen_start_is_the_lowest_converged(many_starts):
     assert m["solve_frame"] == "overground"
     assert [s for s in m["starts"] if s["start"] == m["chosen_start"]][0]["phases"][-1]["phase"] == \
         "treadmill frame"
+    # the k-th perturbed start draws from seed + k: two different starts
+    perturbed = [s for s in m["starts"] if s["start"].startswith("perturbed")]
+    assert [s["seed"] for s in perturbed] == [settings.seed, settings.seed + 1]
+    assert all("seed" not in s for s in m["starts"] if not s["start"].startswith("perturbed"))
     # a start from the tracking solution pays the tracking, and the result carries it
     assert m["tracking_converged"] and result.tracking is not None
 
@@ -75,6 +82,26 @@ def test_cold_treadmill_and_cold_overground_reach_the_same_optimum(coarse_gait, 
     assert og.measures["objective"] == pytest.approx(tm.measures["objective"], rel=5e-3)
     d = curve_rmse(model, tm, og)
     assert max(d[a] for a in ANGLES) < 0.5, d
+
+
+def test_perturbed_starts_are_seeded(coarse_gait):
+    """The same seed gives the same perturbed start, another seed another; the offsets are
+    smooth, of about the configured rms, and leave the forward translation alone."""
+    settings, model, _ = coarse_gait
+    predictor = GaitPredictor(model, settings)
+    base = reference_guess(model, predictor.reference, predictor.structure, treadmill=True)
+    amplitude = np.deg2rad(settings.perturbation_deg)
+    a, b, c = (perturbed(base, model, predictor.structure, np.random.default_rng(s), amplitude)
+               for s in (7, 7, 8))
+    hip = value_path(model, "hip_flexion_r")
+    np.testing.assert_array_equal(a[hip], b[hip])
+    assert not np.array_equal(a[hip], c[hip])
+    forward = value_path(model, predictor.structure.forward_coordinate)
+    np.testing.assert_array_equal(a[forward], base[forward])
+    offsets = np.array([a[value_path(model, n)] - base[value_path(model, n)]
+                        for n in ("hip_flexion_r", "hip_flexion_l", "knee_angle_r", "knee_angle_l",
+                                  "ankle_angle_r", "ankle_angle_l", "lumbar", "pelvis_tilt")])
+    assert 0.2 * amplitude < np.sqrt(np.mean(offsets ** 2)) < 3.0 * amplitude
 
 
 def test_same_inputs_same_answer(coarse_gait):
@@ -106,6 +133,8 @@ def test_bad_strategies_are_refused():
     ("solve_frame", "moon", "solve_frame must be 'treadmill' or 'overground', got 'moon'"),
     ("starts", ["tracking", "dice"], "unknown start 'dice'"),
     ("starts", ["guess"], "strategy.starts: start 'guess' begins at 'guess'"),
+    ("seed", -1, "strategy.seed must be a non-negative integer, got -1"),
+    ("perturbation_deg", 0.0, "strategy.perturbation_deg must be positive, got 0.0"),
 ])
 def test_bad_strategy_settings_name_the_value(field, value, message):
     params = default_parameters("gait.yaml", "treadgait_gait")

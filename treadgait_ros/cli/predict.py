@@ -21,7 +21,7 @@ JSON_KEYS = ("converged", "status", "iterations", "solve_time_s", "objective", "
              "step_length_m", "heel_to_heel_m", "peak_vgrf_bw", "peak_anterior_grf_bw",
              "peak_hip_extension_deg", "peak_ankle_plantarflexion_deg", "mean_com_speed_ground_mps",
              "mean_vgrf_bw", "belt_speed_mps", "walking_speed_mps", "surface", "mesh_intervals",
-             "chosen_start", "starts_tried", "starts_converged", "objective_range",
+             "chosen_start", "chosen_index", "starts_tried", "starts_converged", "objective_range",
              "max_joint_rmse_to_chosen_deg", "starts")
 
 

@@ -36,6 +36,25 @@ def reference_guess(model, reference: StoTable, structure: GaitStructure, *, tre
     return Solution(time=time, states=states, controls=controls)
 
 
+def perturbed(guess: Solution, model, structure: GaitStructure, rng: np.random.Generator,
+              amplitude: float) -> Solution:
+    """The guess with each rotational coordinate (rad) offset by c + a sin(2 pi t / T) +
+    b cos(2 pi t / T), T its duration, c, a, b drawn from N(0, amplitude^2 / 3) (so each
+    offset's rms is about `amplitude`, rad), and its speed by that offset's derivative."""
+    out = guess.interpolate(guess.time)
+    out.multipliers = {}
+    t = guess.time - guess.time[0]
+    w = 2.0 * np.pi / guess.duration
+    kinds = {c.name: c.kind for c in model.spec.coordinates}
+    for name in model.coordinate_names:
+        if kinds[name] != "rotational" or name == structure.forward_coordinate:
+            continue
+        c, a, b = rng.normal(0.0, amplitude / np.sqrt(3.0), 3)
+        out.states[value_path(model, name)] = guess[value_path(model, name)] + c + a * np.sin(w * t) + b * np.cos(w * t)
+        out.states[speed_path(model, name)] = guess[speed_path(model, name)] + w * (a * np.cos(w * t) - b * np.sin(w * t))
+    return out
+
+
 def change_frame(solution: Solution, model, structure: GaitStructure, velocity: float) -> Solution:
     """The same motion seen from a frame moving at -velocity along x (m/s): forward value
     gains velocity * t, its speed gains velocity, its acceleration is unchanged. Overground ->

@@ -18,7 +18,7 @@ from treadgait_ros.io.sto import read_sto
 from treadgait_ros.errors import TreadgaitError
 from treadgait_ros.metrics.gait import GAIT_MEASURES, StrideData, gait_measures
 from treadgait_ros.metrics.gait_cycle import ANGLES, curve_rmse
-from treadgait_ros.problems.gait_cycle import change_frame, full_stride, reference_guess
+from treadgait_ros.problems.gait_cycle import change_frame, full_stride, perturbed, reference_guess
 from treadgait_ros.problems.gait_problem import Surface, predictive_problem, tracking_problem
 from treadgait_ros.problems.gait_settings import GaitSettings
 from treadgait_ros.problems.gait_strategy import choose, converged, descend, origin
@@ -211,14 +211,21 @@ class GaitPredictor:
         origins = {"guess": guess}
         if any(origin(name) == "tracking" for name in starts):
             tracking = origins["tracking"] = self.track(frame, report(f"tracking ({frame.kind})"))
-        if any(origin(name) == "reference" for name in starts):
+        if any(origin(name) in ("reference", "perturbed") for name in starts):
             origins["reference"] = reference_guess(self.model, self.reference, self.structure,
                                                    treadmill=frame.kind == "treadmill")
         problem = self.problem("predictive", frame.kind)
-        outcomes = [descend(problem, frame,
-                            to_surface(origins[origin(name)], self.model, self.structure, frame),
-                            name, self.options, report, self.settings.limited_memory_iterations)
-                    for name in starts]
+        outcomes, drawn = [], 0
+        for name in starts:
+            begin, seed = origins.get(origin(name)), None
+            if origin(name) == "perturbed":
+                seed, drawn = self.settings.seed + drawn, drawn + 1
+                begin = perturbed(origins["reference"], self.model, self.structure,
+                                  np.random.default_rng(seed), np.deg2rad(self.settings.perturbation_deg))
+            outcome = descend(problem, frame, to_surface(begin, self.model, self.structure, frame),
+                              name, self.options, report, self.settings.limited_memory_iterations)
+            outcome.seed = seed
+            outcomes.append(outcome)
         chosen = choose(outcomes)
         half = chosen.solution
         if frame.kind != surface.kind:
@@ -254,6 +261,7 @@ class GaitPredictor:
                 rmse = max(rmse, *(d[name] for name in ANGLES))
         objectives = [o.solution.objective for o in done]
         return {"starts": [o.summary() for o in outcomes], "chosen_start": chosen.start,
+                "chosen_index": next(i for i, o in enumerate(outcomes) if o is chosen),
                 "starts_tried": len(outcomes), "starts_converged": len(done),
                 "objective_range": [min(objectives), max(objectives)] if objectives else None,
                 "max_joint_rmse_to_chosen_deg": float(rmse)}

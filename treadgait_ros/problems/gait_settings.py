@@ -38,6 +38,8 @@ class GaitSettings:
     warm_starts: tuple[str, ...] = ("guess_limited_memory",)
     solve_frame: str = "overground"
     limited_memory_iterations: int = 150
+    seed: int = 0
+    perturbation_deg: float = 3.0
 
     def with_overrides(self, **changes) -> "GaitSettings":
         """A copy with some fields changed, checked again."""
@@ -62,6 +64,10 @@ class GaitSettings:
             raise InputError("strategy.limited_memory_iterations must be a positive integer, "
                              f"got {self.limited_memory_iterations!r}")
         check_starts(self.warm_starts, "strategy.warm_starts")
+        if isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer)) or self.seed < 0:
+            raise InputError(f"strategy.seed must be a non-negative integer, got {self.seed!r}")
+        if not (np.isfinite(self.perturbation_deg) and self.perturbation_deg > 0):
+            raise InputError(f"strategy.perturbation_deg must be positive, got {self.perturbation_deg!r}")
         if self.solve_frame not in ("treadmill", "overground"):
             raise InputError("strategy.solve_frame must be 'treadmill' or 'overground', "
                              f"got {self.solve_frame!r}")
@@ -119,6 +125,8 @@ def load_gait_settings(params: dict | None = None) -> GaitSettings:
             warm_starts=tuple(params["strategy"]["warm_starts"]),
             solve_frame=str(params["strategy"]["solve_frame"]),
             limited_memory_iterations=int(params["strategy"]["limited_memory_iterations"]),
+            seed=int(params["strategy"]["seed"]),
+            perturbation_deg=float(params["strategy"]["perturbation_deg"]),
         )
     except KeyError as err:
         raise InputError(f"gait settings lack {err}") from None

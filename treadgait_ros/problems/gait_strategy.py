@@ -3,7 +3,9 @@ phases, and the lowest converged objective kept, with the evidence of how hard i
 
 A start names where it begins (its origin) and how it descends (config/gait.yaml, `strategy`):
 - origins: `reference` (the reference motion as it is, no solve), `tracking` (the tracking
-  solution of the reference), `guess` (the given guess: --guess, the planner's neighbour);
+  solution of the reference), `perturbed` (the reference with each joint angle offset by a
+  seeded random smooth curve: the k-th perturbed start of a list draws from seed + k), `guess`
+  (the given guess: --guess, the planner's neighbour);
 - `<origin>`: IPOPT with the exact Hessian from there;
 - `<origin>_limited_memory`: first IPOPT with a limited-memory Hessian for at most
   `limited_memory_iterations`, then the exact Hessian from its primal-dual point (a polish: it
@@ -12,7 +14,8 @@ At 50 Radau intervals (2026-12-16) the limited-memory descent capped at 150 iter
 polished, reached 0.00659 / 0.0162 / 0.0346 at 0.7 / 1.2 / 1.8 m/s from the tracking solution,
 where the exact descent from it ended at 0.0415 / 0.0368 / 0.0552; the same from the reference
 itself reached the same optima without the tracking's ~100 iterations.
-Nothing is random: the same inputs give the same answer.
+Nothing is random but the perturbed starts, and those are seeded: the same inputs and seed give
+the same answer.
 """
 from __future__ import annotations
 
@@ -23,21 +26,23 @@ import numpy as np
 from treadgait_ros.collocation import Solution, SolverOptions
 from treadgait_ros.errors import InputError
 
-ORIGINS = ("reference", "tracking", "guess")
+ORIGINS = ("reference", "tracking", "perturbed", "guess")
 LIMITED_MEMORY_SUFFIX = "_limited_memory"
 START_KINDS = tuple(o + d for o in ORIGINS for d in ("", LIMITED_MEMORY_SUFFIX))
-COLD_ORIGINS = ("reference", "tracking")
+COLD_ORIGINS = ("reference", "tracking", "perturbed")
 LIMITED_MEMORY = {"hessian_approximation": "limited-memory"}
 
 
 @dataclass
 class StartOutcome:
     """One start: its name, the solution of its last phase (iterations and solve time summed
-    over its phases) and its phases' (name, status, iterations)."""
+    over its phases), its phases' (name, status, iterations) and, for a perturbed start, the
+    seed it drew from."""
 
     start: str
     solution: Solution
     phases: list
+    seed: int | None = None
 
     def run_phase(self, phase: str, problem, surface, start: Solution, options: SolverOptions,
                   report) -> Solution:
@@ -58,7 +63,8 @@ class StartOutcome:
         return {"start": self.start, "converged": bool(s.success), "status": s.status,
                 "objective": float(s.objective), "iterations": int(s.iterations),
                 "solve_time_s": float(s.solve_time_s), "step_time_s": float(s.duration),
-                "phases": [{"phase": p, "status": st, "iterations": it} for p, st, it in self.phases]}
+                "phases": [{"phase": p, "status": st, "iterations": it} for p, st, it in self.phases],
+                **({} if self.seed is None else {"seed": self.seed})}
 
 
 def origin(start: str) -> str:
