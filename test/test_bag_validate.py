@@ -2,15 +2,21 @@
 from __future__ import annotations
 
 import json
+import shutil
 import struct
 
 import numpy as np
 import pytest
 
 from conftest import COARSE_SPEED
+from mcap.reader import make_reader
+from rosbags.rosbag2 import Reader as RosbagsReader
+
 from ros_env import MSGS_PREFIX, VENV_BIN, requires_msgs
 from treadgait_ros.cli.main import main as treadgait
 from treadgait_ros.planning import model_id, plan_from_result, solution_fields
+from treadgait_ros.recording.reader import BagReader
+from treadgait_ros.recording.repair import is_complete
 from treadgait_ros.recording.typedefs import MessageDefinitions
 from treadgait_ros.recording.writer import BagWriter
 
@@ -27,8 +33,10 @@ def solved(coarse_gait):
     return model, solution_fields(model, plan_from_result(result), model_id(settings.model_file))
 
 
-def write_bag(path, fields_list, extra_topic=False):
-    """A bag of GaitSolution messages with these fields (and a Float64 topic if asked)."""
+def write_bag(path, fields_list, extra_topic=False, crashed=None):
+    """A bag of GaitSolution messages with these fields (and a Float64 topic if asked). With
+    `crashed` (a folder), its file is also copied there as a SIGKILL after the last flush
+    would leave it: no summary, no footer, no metadata.yaml."""
     definitions = MessageDefinitions([MSGS_PREFIX, VENV_BIN.parent])
     definitions.get(TYPE)
     store = definitions.typestore
@@ -48,6 +56,10 @@ def write_bag(path, fields_list, extra_topic=False):
                                                   frame_id="treadmill")
             msg = types[TYPE](header=header, **values)
             writer.write("/gait/solution", bytes(store.serialize_cdr(msg, TYPE)), T0 + (i + 1) * 10**9)
+        if crashed is not None:
+            writer.flush()
+            crashed.mkdir()
+            shutil.copy(writer.files[0], crashed / writer.files[0].name)
     return path
 
 
@@ -109,3 +121,43 @@ def test_bad_input_exits_2_or_1(tmp_path, solved, case, capsys):
     assert treadgait(["bag-validate", str(bag)]) == code
     captured = capsys.readouterr()
     assert text in captured.out + captured.err
+
+
+def test_a_bag_cut_short_is_repaired_and_then_validates(tmp_path, solved, capsys):
+    """A recorder killed after its last flush: bag-repair rebuilds summary, footer and
+    metadata.yaml, keeping every flushed message; then the mcap and rosbags readers open it
+    by its index and bag-validate agrees."""
+    _, fields = solved
+    crashed = tmp_path / "crashed"
+    write_bag(tmp_path / "bag", [fields, {**fields, "from_cache": True}, fields], extra_topic=True,
+              crashed=crashed)
+    [cut] = list(crashed.glob("*.mcap"))
+    assert not is_complete(cut) and not (crashed / "metadata.yaml").exists()
+    before = [(m.topic, m.data, m.log_time_ns) for m in BagReader(crashed).read_all()]
+    assert len(before) == 4
+    assert treadgait(["bag-repair", str(crashed), "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["files"] == [{"name": cut.name, "rewritten": True, "messages": 4}]
+    assert is_complete(cut) and (crashed / f"{cut.name}.broken").is_file()
+    with cut.open("rb") as stream:
+        summary = make_reader(stream).get_summary()
+    assert summary.statistics.message_count == 4 and summary.chunk_indexes
+    with RosbagsReader(crashed) as reader:
+        assert reader.message_count == 4
+        assert {c.topic: c.msgcount for c in reader.connections} == {
+            "/gait/solution": 3, "/treadmill/belt_speed_cmd": 1}
+    assert [(m.topic, m.data, m.log_time_ns) for m in BagReader(crashed).read_all()] == before
+    assert treadgait(["bag-validate", str(crashed)]) == 0
+    # a second repair finds the bag complete and leaves its file alone
+    assert treadgait(["bag-repair", str(crashed)]) == 0
+    assert "complete, 4 messages" in capsys.readouterr().out
+
+
+def test_a_file_that_is_not_mcap_is_named(tmp_path, capsys):
+    folder = tmp_path / "bag"
+    folder.mkdir()
+    (folder / "bag_0.mcap").write_bytes(b"not a recording at all")
+    assert treadgait(["bag-validate", str(folder)]) == 2
+    assert "bag_0.mcap': not an MCAP file" in capsys.readouterr().err
+    assert treadgait(["bag-repair", str(folder)]) == 2
+    assert "not an MCAP file" in capsys.readouterr().err

@@ -9,7 +9,8 @@ import pytest
 from conftest import COARSE_SPEED
 from treadgait_ros.metrics.gait_cycle import ANGLES, curve_rmse
 from treadgait_ros.problems.gait_cycle import perturbed, reference_guess
-from treadgait_ros.problems.gait_prediction import GaitPredictor
+from treadgait_ros.problems.gait_prediction import GaitPredictor, to_surface
+from treadgait_ros.problems.gait_structure import gait_structure
 from treadgait_ros.problems.naming import value_path
 from treadgait_ros.problems.gait_problem import Surface
 from treadgait_ros.problems.gait_strategy import COLD_ORIGINS, check_starts, first_starts, origin
@@ -141,3 +142,18 @@ def test_bad_strategy_settings_name_the_value(field, value, message):
     params["strategy"] = {**params["strategy"], field: value}
     with pytest.raises(InputError, match=re.escape(message)):
         load_gait_settings(params)
+
+
+def test_a_moved_guess_says_which_frame_it_is_in(coarse_gait):
+    """to_surface records the surface it moved a guess to, so moving it again shifts it only by
+    the difference of belt velocities (a treadmill optimum -> ground -> ground -> belt again)."""
+    _, model, base = coarse_gait
+    structure = gait_structure(model)
+    forward = value_path(model, structure.forward_coordinate)
+    ground = to_surface(base.half, model, structure, Surface("overground", COARSE_SPEED))
+    assert ground.meta["surface"] == "overground" and ground.meta["belt_velocity_mps"] == 0.0
+    again = to_surface(ground, model, structure, Surface("overground", COARSE_SPEED))
+    np.testing.assert_array_equal(again[forward], ground[forward])
+    back = to_surface(again, model, structure, Surface("treadmill", COARSE_SPEED))
+    np.testing.assert_allclose(back[forward], base.half[forward], atol=1e-12)
+    assert back.meta["belt_velocity_mps"] == -COARSE_SPEED

@@ -15,6 +15,7 @@ from rosbags.rosbag2 import Reader as RosbagsReader
 from rosbags.typesys import Stores, get_typestore
 
 from ros_env import MSGS_PREFIX, TOPIC_TYPES, VENV_BIN, NodeProcess, node, requires_msgs, wait_until
+from treadgait_ros.cli.main import main as treadgait
 from treadgait_ros.errors import InputError
 from treadgait_ros.recording.qos import qos_dict
 from treadgait_ros.recording.reader import BagReader
@@ -238,6 +239,11 @@ def test_sigkill_keeps_flushed_chunks_and_protocol_keeps_running(tmp_path):
         assert recorder.wait() == -signal.SIGKILL
         kept = speeds(tmp_path / "bag")
         assert not (tmp_path / "bag" / "metadata.yaml").exists()
+        assert "treadgait bag-repair" in recorder.output()   # the log says how to finish the bag
+        assert treadgait(["bag-repair", str(tmp_path / "bag")]) == 0
+        assert speeds(tmp_path / "bag") == kept   # no flushed message lost
+        with RosbagsReader(tmp_path / "bag") as reader:   # opens by metadata.yaml and the index
+            assert reader.message_count == len(BagReader(tmp_path / "bag").read_all())
         # ramp 0.5 -> 1.0 m/s over 2 s: the recorded commands rise, bounded by the schedule
         assert all(0.5 <= v <= 1.0 for v in kept) and kept == sorted(kept)
         before = protocol.output().count("\n")

@@ -19,6 +19,7 @@ SUBCOMMANDS = [
     "study",
     "replay",
     "bag_validate",
+    "bag_repair",
     "model_check",
 ]
 

@@ -52,7 +52,8 @@ class RecorderNode(Node):
         self.timeout, self.warned = timeout, False
         self.create_timer(discovery, self._discover)
         self.create_timer(flush, self._flush)
-        self.get_logger().info(f"recording {', '.join(self.wanted)} into {self.writer.path}")
+        self.get_logger().info(f"recording {', '.join(self.wanted)} into {self.writer.path} (if this "
+                               f"process is killed: treadgait bag-repair {self.writer.path})")
 
     def _discover(self) -> None:
         """Subscribe to every wanted topic that has appeared; warn once about the missing ones."""

@@ -60,7 +60,8 @@ def half_cycle(solution: Solution) -> Solution:
 
 
 def to_surface(guess: Solution, model, structure: GaitStructure, surface: Surface) -> Solution:
-    """A guess moved into the frame of `surface` (from the belt velocity it was solved at).
+    """A guess moved into the frame of `surface` (from the belt velocity it was solved at,
+    meta 'belt_velocity_mps', 0 when absent); its meta then names `surface`.
 
     Its multipliers are kept only when it was solved at this very speed (a change of frame
     leaves an optimum optimal, so IPOPT may restart from its primal-dual point); at another
@@ -72,6 +73,8 @@ def to_surface(guess: Solution, model, structure: GaitStructure, surface: Surfac
     moved = change_frame(guess, model, structure, shift) if shift else guess.interpolate(guess.time)
     if guess.meta.get("speed_mps") != surface.speed:
         moved.multipliers = {}
+    moved.meta.update({"surface": surface.kind, "speed_mps": surface.speed,
+                       "belt_velocity_mps": surface.belt_velocity})
     return moved
 
 
@@ -212,8 +215,10 @@ class GaitPredictor:
         if any(origin(name) == "tracking" for name in starts):
             tracking = origins["tracking"] = self.track(frame, report(f"tracking ({frame.kind})"))
         if any(origin(name) in ("reference", "perturbed") for name in starts):
+            # walking over the ground (belt velocity 0, as its empty meta says): to_surface
+            # moves it into the frame of the solve
             origins["reference"] = reference_guess(self.model, self.reference, self.structure,
-                                                   treadmill=frame.kind == "treadmill")
+                                                   treadmill=False)
         problem = self.problem("predictive", frame.kind)
         outcomes, drawn = [], 0
         for name in starts:

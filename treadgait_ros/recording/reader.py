@@ -11,7 +11,7 @@ import struct
 import zlib
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Iterator
+from typing import Callable, Iterator
 
 import yaml
 from mcap.exceptions import McapError
@@ -62,7 +62,7 @@ class BagReader:
             self.metadata = yaml.safe_load(meta.read_text(encoding="utf-8"))["rosbag2_bagfile_information"]
             self.files = [self.path / name for name in self.metadata["relative_file_paths"]]
         else:
-            self.files = sorted(self.path.glob("*.mcap"), key=_split_index)
+            self.files = split_files(self.path)
             if not self.files:
                 raise InputError(f"bag '{self.path}': holds neither metadata.yaml nor a .mcap file")
 
@@ -86,22 +86,17 @@ class BagReader:
         """Messages of one file, stopping quietly at a cut-off record (noted in `truncated`)."""
         schemas: dict[int, Schema] = {}
         channels: dict[int, Channel] = {}
-        with path.open("rb") as stream:
-            records = StreamReader(stream, validate_crcs=True).records
-            try:
-                for record in records:
-                    if isinstance(record, Schema):
-                        schemas[record.id] = record
-                    elif isinstance(record, Channel):
-                        channels[record.id] = record
-                        self._note_topic(record, schemas[record.schema_id])
-                    elif isinstance(record, Message):
-                        channel = channels[record.channel_id]
-                        self.topics[channel.topic].count += 1
-                        yield BagMessage(channel.topic, schemas[channel.schema_id].name,
-                                         record.data, record.log_time)
-            except (McapError, struct.error, ZstdError, zlib.error, EOFError):
-                self.truncated.append(path)
+        for record in mcap_records(path, lambda: self.truncated.append(path)):
+            if isinstance(record, Schema):
+                schemas[record.id] = record
+            elif isinstance(record, Channel):
+                channels[record.id] = record
+                self._note_topic(record, schemas[record.schema_id])
+            elif isinstance(record, Message):
+                channel = channels[record.channel_id]
+                self.topics[channel.topic].count += 1
+                yield BagMessage(channel.topic, schemas[channel.schema_id].name,
+                                 record.data, record.log_time)
 
     def _note_topic(self, channel: Channel, schema: Schema) -> None:
         """Record a channel's topic the first time it is seen."""
@@ -109,6 +104,29 @@ class BagReader:
             self.topics[channel.topic] = BagTopic(
                 channel.topic, schema.name, schema.data.decode("utf-8"),
                 channel.metadata.get("offered_qos_profiles", ""))
+
+
+MCAP_MAGIC = b"\x89MCAP0\r\n"
+
+
+def mcap_records(path: Path, truncated: Callable[[], None] | None = None) -> Iterator:
+    """The records of one MCAP file in file order, chunks decompressed (CRCs checked), up to
+    the first record cut off or corrupt, where it stops and calls `truncated()`. InputError
+    for a file that does not begin as MCAP."""
+    with path.open("rb") as stream:
+        if stream.read(len(MCAP_MAGIC)) != MCAP_MAGIC:
+            raise InputError(f"'{path}': not an MCAP file (no MCAP magic at its start)")
+        stream.seek(0)
+        try:
+            yield from StreamReader(stream, validate_crcs=True).records
+        except (McapError, struct.error, ZstdError, zlib.error, EOFError):
+            if truncated is not None:
+                truncated()
+
+
+def split_files(folder: Path) -> list[Path]:
+    """The `*.mcap` files of a bag folder in split order."""
+    return sorted(folder.glob("*.mcap"), key=_split_index)
 
 
 def _split_index(path: Path) -> tuple[int, str]:

@@ -166,9 +166,7 @@ class BagWriter:
                 self._finish_file()
             except OSError as err:
                 raise BagFullError(f"bag '{self.path}': cannot finish its last file ({err.strerror})") from err
-        tmp = self.path / "metadata.yaml.tmp"
-        tmp.write_text(yaml.safe_dump(self._metadata(), sort_keys=False), encoding="utf-8")
-        tmp.replace(self.path / "metadata.yaml")
+        write_metadata(self.path, self._metadata())
 
     def __enter__(self) -> "BagWriter":
         return self
@@ -205,13 +203,7 @@ class BagWriter:
     def _finish_file(self) -> None:
         """Write the open file's summary and footer; the next message opens the next file."""
         file, self._file = self._file, None
-        start = file.start_ns or 0
-        self._closed_files.append({
-            "path": file.path.name,
-            "starting_time": {"nanoseconds_since_epoch": start},
-            "duration": {"nanoseconds": max(0, file.end_ns - start)},
-            "message_count": file.count,
-        })
+        self._closed_files.append(file_entry(file.path.name, file.start_ns or 0, file.end_ns, file.count))
         try:
             file.writer.finish()
         except OSError:
@@ -221,31 +213,53 @@ class BagWriter:
 
     def _metadata(self) -> dict:
         """The rosbag2 metadata.yaml document of the closed files."""
-        with_messages = [f for f in self._closed_files if f["message_count"]]
-        start = min((f["starting_time"]["nanoseconds_since_epoch"] for f in with_messages), default=0)
-        end = max((f["starting_time"]["nanoseconds_since_epoch"] + f["duration"]["nanoseconds"]
-                   for f in with_messages), default=0)
-        return {"rosbag2_bagfile_information": {
-            "version": ROSBAG2_VERSION,
-            "storage_identifier": "mcap",
-            "duration": {"nanoseconds": end - start},
-            "starting_time": {"nanoseconds_since_epoch": start},
-            "message_count": self.message_count,
-            "topics_with_message_count": [
-                {"topic_metadata": {
-                    "name": t.name, "type": t.type_name, "serialization_format": "cdr",
-                    "offered_qos_profiles": t.qos_profiles,
-                    "type_description_hash": self.definitions.get(t.type_name).type_hash,
-                }, "message_count": t.count}
-                for t in self.topics.values()
-            ],
-            "compression_format": "",
-            "compression_mode": "",
-            "relative_file_paths": [f["path"] for f in self._closed_files],
-            "files": self._closed_files,
-            "custom_data": {},
-            "ros_distro": "jazzy",
-        }}
+        return metadata_document(self._closed_files, [
+            {"name": t.name, "type": t.type_name, "qos_profiles": t.qos_profiles,
+             "type_hash": self.definitions.get(t.type_name).type_hash, "count": t.count}
+            for t in self.topics.values()])
+
+
+def file_entry(name: str, start_ns: int, end_ns: int, count: int) -> dict:
+    """metadata.yaml's entry of one file: name, first and last message times [ns since epoch],
+    message count."""
+    return {"path": name, "starting_time": {"nanoseconds_since_epoch": start_ns},
+            "duration": {"nanoseconds": max(0, end_ns - start_ns)}, "message_count": count}
+
+
+def metadata_document(files: list[dict], topics: list[dict]) -> dict:
+    """The rosbag2 metadata.yaml document (version 9) of a bag's files (file_entry each) and
+    topics (name, type, qos_profiles: list of dicts, type_hash, count each)."""
+    with_messages = [f for f in files if f["message_count"]]
+    start = min((f["starting_time"]["nanoseconds_since_epoch"] for f in with_messages), default=0)
+    end = max((f["starting_time"]["nanoseconds_since_epoch"] + f["duration"]["nanoseconds"]
+               for f in with_messages), default=0)
+    return {"rosbag2_bagfile_information": {
+        "version": ROSBAG2_VERSION,
+        "storage_identifier": "mcap",
+        "duration": {"nanoseconds": end - start},
+        "starting_time": {"nanoseconds_since_epoch": start},
+        "message_count": sum(t["count"] for t in topics),
+        "topics_with_message_count": [
+            {"topic_metadata": {
+                "name": t["name"], "type": t["type"], "serialization_format": "cdr",
+                "offered_qos_profiles": t["qos_profiles"], "type_description_hash": t["type_hash"],
+            }, "message_count": t["count"]}
+            for t in topics
+        ],
+        "compression_format": "",
+        "compression_mode": "",
+        "relative_file_paths": [f["path"] for f in files],
+        "files": files,
+        "custom_data": {},
+        "ros_distro": "jazzy",
+    }}
+
+
+def write_metadata(folder: Path, document: dict) -> Path:
+    """Write metadata.yaml into a bag folder atomically."""
+    tmp = folder / "metadata.yaml.tmp"
+    tmp.write_text(yaml.safe_dump(document, sort_keys=False), encoding="utf-8")
+    return tmp.replace(folder / "metadata.yaml")
 
 
 def _close_after_failure(stream) -> None:
