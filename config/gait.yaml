@@ -38,6 +38,8 @@ treadgait_gait:
       seed: 0                                          # the k-th perturbed start of a list draws from seed + k
       perturbation_deg: 3.0                            # rms of a perturbed start's offset of each joint angle from the reference
       limited_memory_iterations: 150                   # cap of a limited-memory descent; the exact polish starts from its last point
+      polish_mu_init: 1.0e-7                           # IPOPT's first barrier parameter of that polish: small keeps it in the basin
+                                                       # (1.2 m/s: 1e-4 -> 0.0363, 1e-6 -> 0.0162, 1e-7 -> 0.0137)
       warm_starts: [guess_limited_memory]              # from a given guess (--guess, the planner's neighbour); the exact
                                                        # descent from a neighbour's optimum left its basin (1.3 m/s from 1.2: 0.0371, 2x)
       solve_frame: overground                          # tracking and starts are solved in this frame, the optimum moved into the

@@ -10,6 +10,7 @@ from treadgait_ros.collocation import (
     OptimalControlProblem,
     SolverOptions,
     Transcription,
+    check_intervals,
     require_success,
     solve,
 )
@@ -194,6 +195,16 @@ def test_failure_keeps_the_last_iterate():
     with pytest.raises(ConvergenceError, match="did not converge") as err:
         require_success(sol)
     assert err.value.solution is sol
+
+
+def test_a_mesh_beyond_the_machines_memory_is_refused_before_building():
+    from treadgait_ros.collocation.transcription import max_intervals
+
+    limit = max_intervals()
+    assert limit >= 200   # the gait's 50 and the benchmarks' 80 fit on any machine we run
+    assert check_intervals(limit) == limit
+    with pytest.raises(InputError, match=f"mesh intervals {limit + 1} exceed .* memory can hold \\({limit}"):
+        Method("radau", limit + 1).interval_fractions()
 
 
 def test_bad_input_names_the_value():

@@ -49,8 +49,7 @@ def test_chosen_start_is_the_lowest_converged(many_starts):
     assert all(s["phases"][0]["iterations"] <= settings.limited_memory_iterations for s in limited)
     # the chosen start, solved overground, is polished in the treadmill frame as its last phase
     assert m["solve_frame"] == "overground"
-    assert [s for s in m["starts"] if s["start"] == m["chosen_start"]][0]["phases"][-1]["phase"] == \
-        "treadmill frame"
+    assert m["starts"][m["chosen_index"]]["phases"][-1]["phase"] == "treadmill frame"
     # the k-th perturbed start draws from seed + k: two different starts
     perturbed = [s for s in m["starts"] if s["start"].startswith("perturbed")]
     assert [s["seed"] for s in perturbed] == [settings.seed, settings.seed + 1]
@@ -136,6 +135,7 @@ def test_bad_strategies_are_refused():
     ("starts", ["guess"], "strategy.starts: start 'guess' begins at 'guess'"),
     ("seed", -1, "strategy.seed must be a non-negative integer, got -1"),
     ("perturbation_deg", 0.0, "strategy.perturbation_deg must be positive, got 0.0"),
+    ("polish_mu_init", 1.5, "strategy.polish_mu_init must be in (0, 1), got 1.5"),
 ])
 def test_bad_strategy_settings_name_the_value(field, value, message):
     params = default_parameters("gait.yaml", "treadgait_gait")

@@ -16,9 +16,10 @@ from treadgait_ros.collocation.solver import (
     solve,
     solve_transcription,
 )
-from treadgait_ros.collocation.transcription import Method, Transcription
+from treadgait_ros.collocation.transcription import Method, Transcription, check_intervals
 
 __all__ = [
     "ConvergenceError", "IterationInfo", "Method", "OptimalControlProblem", "Solution",
-    "SolverOptions", "Transcription", "require_success", "solve", "solve_transcription",
+    "SolverOptions", "Transcription", "check_intervals", "require_success", "solve",
+    "solve_transcription",
 ]

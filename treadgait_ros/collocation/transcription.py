@@ -10,6 +10,7 @@ is separable, so its derivatives come from one point's and the boundary's
 from __future__ import annotations
 
 import hashlib
+import os
 import time
 from dataclasses import dataclass
 
@@ -25,6 +26,31 @@ from treadgait_ros.collocation.solution import Solution, der_name
 from treadgait_ros.errors import InputError
 
 
+# Peak resident memory of a gait prediction grows by about 3.4 MB a mesh interval (2026-12-16:
+# 493 MB at 100 intervals, 833 MB at 200), above about 0.5 GB of fixed cost; the limit keeps a
+# margin of that per interval for the problems larger than the gait that may come.
+BYTES_PER_INTERVAL = 8 << 20
+FIXED_BYTES = 1 << 29
+
+
+def max_intervals() -> int:
+    """The most mesh intervals this machine's physical memory can hold (see BYTES_PER_INTERVAL)."""
+    total = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    return max(1, (total - FIXED_BYTES) // BYTES_PER_INTERVAL)
+
+
+def check_intervals(intervals) -> int:
+    """`intervals` if a positive integer this machine can hold, else InputError naming it and
+    the limit (checked before anything is built)."""
+    if isinstance(intervals, bool) or not isinstance(intervals, (int, np.integer)) or intervals < 1:
+        raise InputError(f"mesh intervals must be a positive integer, got {intervals!r}")
+    limit = max_intervals()
+    if intervals > limit:
+        raise InputError(f"mesh intervals {intervals} exceed what this machine's memory can hold "
+                         f"({limit}, at {BYTES_PER_INTERVAL >> 20} MB an interval)")
+    return int(intervals)
+
+
 @dataclass(frozen=True)
 class Method:
     """How to transcribe: scheme name, number of mesh intervals, optional interval lengths
@@ -36,9 +62,7 @@ class Method:
 
     def interval_fractions(self) -> np.ndarray:
         """Normalized interval lengths (sum 1)."""
-        if isinstance(self.intervals, bool) or not isinstance(self.intervals, (int, np.integer)) \
-                or self.intervals < 1:
-            raise InputError(f"mesh intervals must be a positive integer, got {self.intervals!r}")
+        check_intervals(self.intervals)
         if self.mesh is None:
             return np.full(self.intervals, 1.0 / self.intervals)
         h = np.asarray(self.mesh, dtype=float)

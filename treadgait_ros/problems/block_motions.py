@@ -23,6 +23,7 @@ from treadgait_ros.collocation import (
     Solution,
     SolverOptions,
     Transcription,
+    check_intervals,
     solve_transcription,
 )
 from treadgait_ros.errors import InputError
@@ -88,9 +89,8 @@ def load_block_study(params: dict | None = None, *, intervals: int | None = None
 
     intervals overrides every motion's mesh (must be a positive integer)."""
     params = params if params is not None else default_parameters("block.yaml", "treadgait_block")
-    if intervals is not None and (isinstance(intervals, bool) or not isinstance(intervals, int)
-                                  or intervals < 1):
-        raise InputError(f"mesh intervals must be a positive integer, got {intervals!r}")
+    if intervals is not None:
+        check_intervals(intervals)
     try:
         model_file = Path(params["model_file"])
         if not model_file.is_absolute() and not model_file.exists():
@@ -153,8 +153,7 @@ def _parse_motion(name: str, raw: dict | None, study: BlockStudy, intervals: int
             duration = distance / study.belt_speed
         else:
             distance, duration = None, _positive(raw["duration"], f"motion {name!r}: duration")
-        if n < 1:
-            raise InputError(f"mesh intervals must be a positive integer, got {n!r}")
+        check_intervals(n)
         return BlockMotion(
             name=name, duration=duration, intervals=n, tracked=str(raw["tracked"]),
             bounds=table("bounds", pairs=True), initial=table("initial"), final=table("final"),

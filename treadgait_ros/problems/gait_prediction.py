@@ -228,7 +228,8 @@ class GaitPredictor:
                 begin = perturbed(origins["reference"], self.model, self.structure,
                                   np.random.default_rng(seed), np.deg2rad(self.settings.perturbation_deg))
             outcome = descend(problem, frame, to_surface(begin, self.model, self.structure, frame),
-                              name, self.options, report, self.settings.limited_memory_iterations)
+                              name, self.options, report, self.settings.limited_memory_iterations,
+                              self.settings.polish_mu_init)
             outcome.seed = seed
             outcomes.append(outcome)
         chosen = choose(outcomes)

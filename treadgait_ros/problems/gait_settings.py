@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
+from treadgait_ros.collocation import check_intervals
 from treadgait_ros.errors import InputError
 from treadgait_ros.problems.gait_strategy import COLD_ORIGINS, check_starts
 from treadgait_ros.settings import DATA_DIR, default_parameters
@@ -39,6 +40,7 @@ class GaitSettings:
     solve_frame: str = "overground"
     limited_memory_iterations: int = 150
     seed: int = 0
+    polish_mu_init: float = 1e-7
     perturbation_deg: float = 3.0
 
     def with_overrides(self, **changes) -> "GaitSettings":
@@ -49,9 +51,7 @@ class GaitSettings:
 
     def check(self) -> None:
         """InputError naming the first bad value."""
-        if isinstance(self.intervals, bool) or not isinstance(self.intervals, (int, np.integer)) \
-                or self.intervals < 1:
-            raise InputError(f"mesh intervals must be a positive integer, got {self.intervals!r}")
+        check_intervals(self.intervals)
         for name in ("tolerance", "constraint_tolerance"):
             v = getattr(self, name)
             if not (np.isfinite(v) and v > 0):
@@ -68,6 +68,8 @@ class GaitSettings:
             raise InputError(f"strategy.seed must be a non-negative integer, got {self.seed!r}")
         if not (np.isfinite(self.perturbation_deg) and self.perturbation_deg > 0):
             raise InputError(f"strategy.perturbation_deg must be positive, got {self.perturbation_deg!r}")
+        if not (np.isfinite(self.polish_mu_init) and 0 < self.polish_mu_init < 1):
+            raise InputError(f"strategy.polish_mu_init must be in (0, 1), got {self.polish_mu_init!r}")
         if self.solve_frame not in ("treadmill", "overground"):
             raise InputError("strategy.solve_frame must be 'treadmill' or 'overground', "
                              f"got {self.solve_frame!r}")
@@ -126,6 +128,7 @@ def load_gait_settings(params: dict | None = None) -> GaitSettings:
             solve_frame=str(params["strategy"]["solve_frame"]),
             limited_memory_iterations=int(params["strategy"]["limited_memory_iterations"]),
             seed=int(params["strategy"]["seed"]),
+            polish_mu_init=float(params["strategy"]["polish_mu_init"]),
             perturbation_deg=float(params["strategy"]["perturbation_deg"]),
         )
     except KeyError as err:
