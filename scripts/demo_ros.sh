@@ -58,7 +58,7 @@ wait_for_line "$OUT/planner.log" "[planner]: playing ${SPEEDS[0]} m/s" "$SOLVE_T
   >"$OUT/protocol.log" 2>&1 &
 PROTOCOL=$!
 PIDS+=($PROTOCOL)
-echo "[demo] running the schedule (about 180 s); planner progress in $OUT/planner.log"
+echo "[demo] running the schedule (about 170 s); planner progress in $OUT/planner.log"
 wait "$PROTOCOL"
 grep -F "finished at" "$OUT/protocol.log"
 for speed in "${SPEEDS[@]}"; do

@@ -10,10 +10,9 @@ A start names where it begins (its origin) and how it descends (config/gait.yaml
 - `<origin>_limited_memory`: first IPOPT with a limited-memory Hessian for at most
   `limited_memory_iterations`, then the exact Hessian from its primal-dual point (a polish: it
   accepts a KKT point in 0 iterations, and says so when it is not one).
-At 50 Radau intervals (2026-12-16) the limited-memory descent capped at 150 iterations, then
-polished, reached 0.00659 / 0.0162 / 0.0346 at 0.7 / 1.2 / 1.8 m/s from the tracking solution,
-where the exact descent from it ended at 0.0415 / 0.0368 / 0.0552; the same from the reference
-itself reached the same optima without the tracking's ~100 iterations.
+At 50 Radau intervals (2026-12-16) the limited-memory descent from the reference, capped at 150
+iterations, then polished with mu_init 1e-7, reached 0.00417 / 0.0137 / 0.0322 at 0.7 / 1.2 /
+1.8 m/s, where the exact descent from the tracking solution ended at 0.0415 / 0.0376 / 0.0535.
 Nothing is random but the perturbed starts, and those are seeded: the same inputs and seed give
 the same answer.
 """
