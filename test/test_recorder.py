@@ -144,6 +144,7 @@ def test_size_quota_stops_with_a_clear_error_and_keeps_the_data(tmp_path):
         for i in range(10_000):
             writer.write("/speed", float64(i), T0 + i)
             written += 1
+    assert not issubclass(BagFullError, InputError)   # a full disk is not bad input
     with pytest.raises(BagFullError, match="full"):
         writer.write("/speed", float64(-1), T0)
     writer.close()

@@ -16,7 +16,7 @@ from pathlib import Path
 import yaml
 from mcap.writer import CompressionType, Writer
 
-from treadgait_ros.errors import InputError
+from treadgait_ros.errors import InputError, ResourceError
 from treadgait_ros.recording.typedefs import MessageDefinitions
 
 ROSBAG2_VERSION = 9
@@ -25,7 +25,7 @@ LIBRARY = "treadgait_ros recording"
 RECORD_OVERHEAD = 47
 
 
-class BagFullError(InputError):
+class BagFullError(ResourceError):
     """The bag reached its size quota (max_total_size) or the disk is full; recorded data is kept."""
 
 
