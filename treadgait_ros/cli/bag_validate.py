@@ -95,13 +95,13 @@ def _stride(model, msg) -> Solution:
     return Solution(time=np.asarray(msg.time, dtype=float), states=states)
 
 
-def recompute(bag: Path, model, settings, expected_model_id: str) -> list[RecordedGait]:
-    """Every GaitSolution of the bag, recomputed; InputError for no solution or another model."""
-    reader = BagReader(bag)
-    messages = [m for m in reader.read_all() if m.topic == SOLUTION_TOPIC]
+def recompute(bag: Path, recording: list, store, model, settings,
+              expected_model_id: str) -> list[RecordedGait]:
+    """Every GaitSolution of the bag's `recording` (its messages, read once; `store` knows
+    their types), recomputed; InputError for no solution or another model."""
+    messages = [m for m in recording if m.topic == SOLUTION_TOPIC]
     if not messages:
         raise InputError(f"bag '{bag}': no {SOLUTION_TOPIC} message")
-    store = bag_typestore(reader)
     structure = gait_structure(model)
     out = []
     for record in messages:
@@ -154,12 +154,9 @@ def _plots(model, gaits: list[RecordedGait], bag: Path, t0: float, series: dict,
     return paths
 
 
-def _series(bag: Path, body_weight: float) -> tuple[float, dict[str, list]]:
+def _series(messages: list, store, body_weight: float) -> tuple[float, dict[str, list]]:
     """The recording's first log time [s since epoch] and, per topic, (s since then, value):
     belt-speed commands [m/s] and the played vertical GRF of each foot [BW]."""
-    reader = BagReader(bag)
-    messages = reader.read_all()
-    store = bag_typestore(reader)
     t0 = min(m.log_time_ns for m in messages) * 1e-9
     series: dict[str, list] = {BELT_SPEED_TOPIC: [], "/grf/left": [], "/grf/right": []}
     for m in messages:
@@ -207,7 +204,10 @@ def run(args) -> int:
     edits = ModelEdits.from_yaml(args.edits) if args.edits else None
     model = load_model(settings.model_file, edits)
     expected = model_id(settings.model_file, edits)
-    gaits = recompute(args.bag, model, settings, expected)
+    reader = BagReader(args.bag)
+    recording = reader.read_all()
+    store = bag_typestore(reader)
+    gaits = recompute(args.bag, recording, store, model, settings, expected)
     report = []
     for g in gaits:
         rows = compare(g, args.rtol, args.atol)
@@ -215,7 +215,7 @@ def run(args) -> int:
                        "worst": max(rows, key=lambda r: abs(r[1] - r[2]) if r[2] is not None else np.inf)[0],
                        "rows": rows})
     agrees = all(r["agrees"] for r in report)
-    t0, series = _series(args.bag, model.total_mass * -model.gravity[1])
+    t0, series = _series(recording, store, model.total_mass * -model.gravity[1])
     timing = stage_timing(series[BELT_SPEED_TOPIC], [(g.log_time_s - t0, g.speed) for g in gaits])
     plots = _plots(model, gaits, args.bag, t0, series, args.plots) if args.plots else []
     if args.json:

@@ -34,13 +34,15 @@ class BagMessage:
 
 @dataclass
 class BagTopic:
-    """A topic as recorded: type, schema text (ros2msg), offered QoS (rosbag2 YAML text), count."""
+    """A topic as recorded: type, schema text (ros2msg), offered QoS (rosbag2 YAML text), count,
+    RIHS01 type hash (the channel's topic_type_hash; empty when it has none)."""
 
     name: str
     type_name: str
     definition: str
     qos_profiles: str
     count: int = 0
+    type_hash: str = ""
 
 
 class BagReader:
@@ -103,7 +105,8 @@ class BagReader:
         if channel.topic not in self.topics:
             self.topics[channel.topic] = BagTopic(
                 channel.topic, schema.name, schema.data.decode("utf-8"),
-                channel.metadata.get("offered_qos_profiles", ""))
+                channel.metadata.get("offered_qos_profiles", ""),
+                type_hash=channel.metadata.get("topic_type_hash", ""))
 
 
 MCAP_MAGIC = b"\x89MCAP0\r\n"

@@ -19,7 +19,7 @@ from mcap.records import Channel, Header, Message, Schema
 from mcap.writer import CompressionType, Writer
 
 from treadgait_ros.errors import InputError
-from treadgait_ros.recording.reader import mcap_records, split_files
+from treadgait_ros.recording.reader import BagReader, mcap_records, split_files
 from treadgait_ros.recording.writer import LIBRARY, file_entry, metadata_document, write_metadata
 
 
@@ -41,9 +41,8 @@ def is_complete(path: Path) -> bool:
         return False
 
 
-def rewrite(path: Path, target: Path) -> int:
-    """Write the readable records of `path` as a complete MCAP file `target`; messages kept."""
-    count = 0
+def rewrite(path: Path, target: Path) -> None:
+    """Write the readable records of `path` as a complete MCAP file `target`."""
     with target.open("wb") as stream:
         writer = Writer(stream, compression=CompressionType.ZSTD)
         schemas: dict[int, int] = {}
@@ -62,35 +61,22 @@ def rewrite(path: Path, target: Path) -> int:
             elif isinstance(record, Message) and record.channel_id in channels:
                 writer.add_message(channels[record.channel_id], record.log_time, record.data,
                                    record.publish_time, record.sequence)
-                count += 1
         if not started:
             writer.start(profile="ros2", library=LIBRARY)
         writer.finish()
-    return count
 
 
 def _scan(path: Path, topics: dict) -> dict:
     """metadata.yaml's entry of one complete file; its topics added to `topics` (by name)."""
-    schemas: dict[int, Schema] = {}
-    channels: dict[int, Channel] = {}
-    start, end, count = None, 0, 0
-    for record in mcap_records(path):
-        if isinstance(record, Schema):
-            schemas[record.id] = record
-        elif isinstance(record, Channel):
-            channels[record.id] = record
-            if record.topic not in topics:
-                qos = record.metadata.get("offered_qos_profiles", "")
-                topics[record.topic] = {
-                    "name": record.topic, "type": schemas[record.schema_id].name,
-                    "qos_profiles": (yaml.safe_load(qos) or []) if qos else [],
-                    "type_hash": record.metadata.get("topic_type_hash", ""), "count": 0}
-        elif isinstance(record, Message):
-            topics[channels[record.channel_id].topic]["count"] += 1
-            start = record.log_time if start is None else min(start, record.log_time)
-            end = max(end, record.log_time)
-            count += 1
-    return file_entry(path.name, start or 0, end, count)
+    reader = BagReader(path)
+    times = [m.log_time_ns for m in reader.messages()]
+    for topic in reader.topics.values():
+        entry = topics.setdefault(topic.name, {
+            "name": topic.name, "type": topic.type_name,
+            "qos_profiles": (yaml.safe_load(topic.qos_profiles) or []) if topic.qos_profiles else [],
+            "type_hash": topic.type_hash, "count": 0})
+        entry["count"] += topic.count
+    return file_entry(path.name, min(times, default=0), max(times, default=0), len(times))
 
 
 def repair_bag(folder: str | Path) -> list[FileRepair]:
@@ -102,18 +88,14 @@ def repair_bag(folder: str | Path) -> list[FileRepair]:
     paths = split_files(folder)
     if not paths:
         raise InputError(f"bag '{folder}': holds no .mcap file")
-    done = []
-    for path in paths:
-        if is_complete(path):
-            done.append(FileRepair(path.name, False, -1))
-            continue
-        tmp = path.with_name(path.name + ".repairing")
-        count = rewrite(path, tmp)
-        os.replace(path, path.with_name(path.name + ".broken"))
-        os.replace(tmp, path)
-        done.append(FileRepair(path.name, True, count))
+    rewritten = [not is_complete(path) for path in paths]
+    for path, cut in zip(paths, rewritten):
+        if cut:
+            tmp = path.with_name(path.name + ".repairing")
+            rewrite(path, tmp)
+            os.replace(path, path.with_name(path.name + ".broken"))
+            os.replace(tmp, path)
     topics: dict[str, dict] = {}
     files = [_scan(path, topics) for path in paths]
     write_metadata(folder, metadata_document(files, list(topics.values())))
-    return [d if d.rewritten else FileRepair(d.name, False, f["message_count"])
-            for d, f in zip(done, files)]
+    return [FileRepair(path.name, cut, f["message_count"]) for path, cut, f in zip(paths, rewritten, files)]
