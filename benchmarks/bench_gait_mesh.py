@@ -1,4 +1,4 @@
-"""Gait prediction under mesh refinement: does the answer settle as the mesh grows?
+"""Gait prediction under mesh refinement: does the answer settle as the mesh grows.
 
     .venv/bin/python -m benchmarks.bench_gait_mesh [--meshes 10 20 40] [--speed 1.2] [--scheme radau]
 

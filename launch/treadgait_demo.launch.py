@@ -18,6 +18,7 @@ PACKAGE = "treadgait_ros"
 
 
 def generate_launch_description() -> LaunchDescription:
+    """Planner, protocol and recorder with the package's config files."""
     config = Path(get_package_share_directory(PACKAGE)) / "config"
     arguments = {
         "schedule_file": ("speeds_0.7_1.2_1.8.yaml", "protocol schedule: a path or a name under config/schedules"),

@@ -75,7 +75,7 @@ for _prefix in INTERFACE_PREFIXES:
 requires_msgs = pytest.mark.skipif(not MSGS_SITE.is_dir(), reason="treadgait_msgs not built: run scripts/build_ros.sh")
 
 
-_RUNNING: list["NodeProcess"] = []
+_RUNNING: list[NodeProcess] = []
 
 
 @atexit.register
@@ -111,7 +111,7 @@ class NodeProcess:
         except subprocess.TimeoutExpired:
             self.process.kill()
             self.process.wait()
-            raise AssertionError(f"{self.command[0]} did not exit within {timeout} s:\n{self.output()}")
+            raise AssertionError(f"{self.command[0]} did not exit within {timeout} s:\n{self.output()}") from None
         finally:
             self._log_file.close()
 

@@ -50,7 +50,8 @@ def test_mass_matrix_symmetric_positive_and_gravity_weight(gait):
 def test_velocities_are_time_derivatives(gait):
     q, qd = _state(gait, 2)
     h = 1e-6
-    dq = lambda f: (np.array(f(q + h * qd)) - np.array(f(q - h * qd))) / (2 * h)
+    def dq(f):
+        return (np.array(f(q + h * qd)) - np.array(f(q - h * qd))) / (2 * h)
     point = gait.point_position("calcn_r", [0.1, 0.02, 0.0])
     assert np.allclose(gait.point_velocity("calcn_r", [0.1, 0.02, 0.0])(q, qd), dq(point), atol=1e-7)
     assert np.allclose(gait.com_velocity(q, qd), dq(gait.com_position), atol=1e-7)

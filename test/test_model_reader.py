@@ -70,10 +70,12 @@ def test_block_model_without_muscles():
 def test_simm_spline_interpolates_is_c2_and_extrapolates_linearly():
     x = [-2.0944, -1.5708, -1.0472, -0.5, 0.0, 0.1745, 2.0944]
     y = [0.0156, 0.0275, 0.0366, 0.0450, 0.0618, 0.0733, 0.0573]
-    f = lambda t: float(simm_spline_expr(x, y, t))
+    def f(t):
+        return float(simm_spline_expr(x, y, t))
     assert np.allclose([f(t) for t in x], y, atol=1e-12)
     h = 1e-4
-    d2 = lambda t: (f(t + h) - 2 * f(t) + f(t - h)) / h ** 2
+    def d2(t):
+        return (f(t + h) - 2 * f(t) + f(t - h)) / h ** 2
     for knot in x[1:-1]:
         assert d2(knot - 3 * h) == pytest.approx(d2(knot + 3 * h), abs=0.05)
     slope = (f(x[-1] + 0.2) - f(x[-1] + 0.1)) / 0.1

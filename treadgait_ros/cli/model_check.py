@@ -34,6 +34,7 @@ def add_parser(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Compare the model's functions with OpenSim's and print the largest errors of each quantity."""
     settings = load_settings()
     edits = ModelEdits.from_args(args.scale_muscle, args.mass_scale)
     if args.edits:

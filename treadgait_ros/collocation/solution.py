@@ -74,7 +74,7 @@ class Solution:
     def __contains__(self, name: str) -> bool:
         return name in self.series
 
-    def interpolate(self, time) -> "Solution":
+    def interpolate(self, time) -> Solution:
         """The same solution sampled at other times (s, within [time[0], time[-1]]), linearly."""
         time = np.asarray(time, dtype=float)
 

@@ -22,6 +22,7 @@ class StageTiming:
 
     @property
     def in_time(self) -> bool:
+        """A gait was published before the stage ended."""
         return self.first_gait_s is not None
 
     @property

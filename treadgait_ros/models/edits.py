@@ -50,7 +50,7 @@ class ModelEdits:
             for k, v in self.muscle_force_scale.items()})
 
     @classmethod
-    def from_yaml(cls, path: str | Path) -> "ModelEdits":
+    def from_yaml(cls, path: str | Path) -> ModelEdits:
         """Read `model_edits: {ros__parameters: {...}}` from a YAML file."""
         path = Path(path)
         if not path.is_file():
@@ -68,7 +68,7 @@ class ModelEdits:
 
     @classmethod
     def from_args(cls, muscle_scales: list[str] | None = None,
-                  mass_scale: float | None = None) -> "ModelEdits":
+                  mass_scale: float | None = None) -> ModelEdits:
         """From command-line strings "muscle=factor" and an optional mass scale."""
         scales = {}
         for item in muscle_scales or []:
@@ -78,7 +78,7 @@ class ModelEdits:
             scales[name] = factor
         return cls(muscle_force_scale=scales, mass_scale=1.0 if mass_scale is None else mass_scale)
 
-    def merged(self, other: "ModelEdits") -> "ModelEdits":
+    def merged(self, other: ModelEdits) -> ModelEdits:
         """These edits followed by `other` (factors multiply)."""
         scales = dict(self.muscle_force_scale)
         for name, factor in other.muscle_force_scale.items():

@@ -19,7 +19,7 @@ FUNCTION_OPTIONS = {"cse": True}
 GAIT_MODEL = Path(__file__).resolve().parents[1] / "data" / "moco2d" / "2D_gait.osim"
 
 
-def load_model(path: str | Path, edits: ModelEdits | None = None) -> "Model":
+def load_model(path: str | Path, edits: ModelEdits | None = None) -> Model:
     """Read an .osim file, apply `edits`, and build its CasADi functions."""
     spec = read_osim(path)
     return Model(edits.apply(spec) if edits is not None else spec, edits or ModelEdits())

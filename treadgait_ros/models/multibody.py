@@ -31,7 +31,7 @@ class Pose:
         self.angle = angle
         self.origin = origin
 
-    def compose(self, angle, translation) -> "Pose":
+    def compose(self, angle, translation) -> Pose:
         """The pose of a frame at (translation, angle) in this one."""
         return Pose(self.angle + angle, self.origin + ca.mtimes(rot_z(self.angle), translation))
 
@@ -56,6 +56,7 @@ class Multibody:
         self._build_poses()
 
     def coordinate_index(self, name: str) -> int:
+        """Position of a coordinate in q."""
         return self.coordinate_names.index(name)
 
     def _build_poses(self) -> None:
@@ -89,13 +90,16 @@ class Multibody:
         return ca.jtimes(position, self.q, self.qd)
 
     def com_expr(self, body: str) -> ca.SX:
+        """Centre of mass of a body in ground [m], a function of q."""
         return self.point_expr(body, self.bodies[body].mass_center)
 
     @property
     def total_mass(self) -> float:
+        """Mass of all bodies [kg]."""
         return float(sum(b.mass for b in self.spec.bodies))
 
     def system_com_expr(self) -> ca.SX:
+        """Centre of mass of the whole model in ground [m], a function of q."""
         total = sum(b.mass * self.com_expr(b.name) for b in self.spec.bodies)
         return total / self.total_mass
 
@@ -120,6 +124,7 @@ class Multibody:
         return tau
 
     def kinetic_energy_expr(self) -> ca.SX:
+        """Kinetic energy [J], a function of q and qd."""
         energy = ca.SX(0)
         for body in self.spec.bodies:
             v = self.velocity_expr(self.com_expr(body.name))
@@ -128,6 +133,7 @@ class Multibody:
         return energy
 
     def potential_energy_expr(self) -> ca.SX:
+        """Gravitational potential energy [J] relative to ground y = 0, a function of q."""
         g = ca.DM(self.gravity)
         return -sum(body.mass * ca.dot(g, self.com_expr(body.name)) for body in self.spec.bodies)
 

@@ -77,6 +77,7 @@ def _set_state(model, state, coords, q, qd):
 
 
 def run(settings, arrays):
+    """Answer one request: the OpenSim quantities asked for in settings, on the given arrays."""
     osim.Logger.setLevelString("error")
     osim.Logger.removeFileSink()  # else opensim.log lands beside the model (OpenSim loads from its folder)
     model = osim.Model(settings["model"])
@@ -175,6 +176,7 @@ def run(settings, arrays):
 
 
 def main(argv):
+    """Worker entry point: read the request file, run it, write the answer file."""
     request, result = argv[1], argv[2]
     data = np.load(request)
     settings = json.loads(str(data["settings"]))

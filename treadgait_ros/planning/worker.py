@@ -53,6 +53,7 @@ class SolveWorker:
         self._thread = threading.Thread(target=self._run, name="gait-solver", daemon=True)
 
     def start(self) -> None:
+        """Start the solver thread."""
         self._thread.start()
 
     @property

@@ -43,7 +43,7 @@ class GaitSettings:
     polish_mu_init: float = 1e-7
     perturbation_deg: float = 3.0
 
-    def with_overrides(self, **changes) -> "GaitSettings":
+    def with_overrides(self, **changes) -> GaitSettings:
         """A copy with some fields changed, checked again."""
         out = replace(self, **{k: v for k, v in changes.items() if v is not None})
         out.check()

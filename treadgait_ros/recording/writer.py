@@ -168,7 +168,7 @@ class BagWriter:
                 raise BagFullError(f"bag '{self.path}': cannot finish its last file ({err.strerror})") from err
         write_metadata(self.path, self._metadata())
 
-    def __enter__(self) -> "BagWriter":
+    def __enter__(self) -> BagWriter:
         return self
 
     def __exit__(self, *exc) -> None:

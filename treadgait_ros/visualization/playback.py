@@ -96,7 +96,7 @@ class TreeTransforms:
                                                                 quaternion)]
 
 
-_CACHE: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+_CACHE: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
 def tree_transforms(model) -> TreeTransforms:
