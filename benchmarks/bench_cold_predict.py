@@ -2,7 +2,7 @@
 
     git worktree add /tmp/treadgait-baseline 8006428
     .venv/bin/python -m benchmarks.bench_cold_predict --baseline /tmp/treadgait-baseline \
-        [--speed 1.2] [--warm-speed 1.3] [--mesh 50] [--work DIR]
+        [--speed 1.2] [--warm-speed 1.3] [--intervals 50] [--work DIR]
 
 Each predict is its own process (the baseline's imports its own package from the worktree, with
 this venv), started from nothing: model load, builds, tracking guess, prediction, measures and
@@ -31,7 +31,7 @@ def run_predict(source: Path, out: Path, speed: float, mesh: int, guess: Path | 
     """One predict process from the package in `source` (settings `config`, default its own);
     its measures plus wall time (s) and peak resident memory (MB)."""
     cmd = [sys.executable, "-m", "treadgait_ros.cli.main", "predict", "--belt-speed", str(speed),
-           "--mesh", str(mesh), "--out", str(out), "--json"]
+           "--intervals", str(mesh), "--out", str(out), "--json"]
     if guess is not None:
         cmd += ["--guess", str(guess)]
     if config is not None:
@@ -65,20 +65,20 @@ def main() -> None:
     parser.add_argument("--baseline", type=Path, required=True, help="worktree of the baseline commit")
     parser.add_argument("--speed", type=float, default=1.2)
     parser.add_argument("--warm-speed", type=float, default=1.3)
-    parser.add_argument("--mesh", type=int, default=50)
+    parser.add_argument("--intervals", type=int, default=50)
     parser.add_argument("--work", type=Path, default=None)
     parser.add_argument("--skip-baseline", action="store_true")
     args = parser.parse_args()
     work = args.work or Path(tempfile.mkdtemp(prefix="bench_cold_"))
     work.mkdir(parents=True, exist_ok=True)
-    results = {"ours": run_predict(REPO, work / "ours", args.speed, args.mesh)}
-    results["ours_warm"] = run_predict(REPO, work / "ours_warm", args.warm_speed, args.mesh,
+    results = {"ours": run_predict(REPO, work / "ours", args.speed, args.intervals)}
+    results["ours_warm"] = run_predict(REPO, work / "ours_warm", args.warm_speed, args.intervals,
                                        guess=work / "ours" / "half_cycle.json")
     if not args.skip_baseline:
         results["baseline"] = run_predict(args.baseline.resolve(), work / "baseline", args.speed,
-                                          args.mesh)
+                                          args.intervals)
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
-          f"{platform.system()} {platform.release()}; mesh {args.mesh}, {args.speed} m/s treadmill")
+          f"{platform.system()} {platform.release()}; mesh {args.intervals}, {args.speed} m/s treadmill")
     print(f"{'':>22} {'wall s':>8} {'RSS MB':>8} {'track':>6} {'pred':>6} {'build':>7} {'objective':>10} {'step s':>7}")
     for name, m in results.items():
         print(row(name, m))

@@ -1,6 +1,6 @@
 """Gait prediction under mesh refinement: does the answer settle as the mesh grows.
 
-    .venv/bin/python -m benchmarks.bench_gait_mesh [--meshes 10 20 40] [--speed 1.2] [--scheme radau]
+    .venv/bin/python -m benchmarks.bench_gait_mesh [--intervals 10 20 40] [--speed 1.2] [--scheme radau]
 
 Solves the treadmill prediction on each mesh, each started from the previous (coarser)
 solution, and prints objective, step time and length, peak vertical GRF, IPOPT iterations and
@@ -14,13 +14,13 @@ import argparse
 from treadgait_ros.metrics.gait_cycle import curve_rmse
 from treadgait_ros.models import load_model
 from treadgait_ros.problems.gait_prediction import GaitPredictor
-from treadgait_ros.problems.gait_problem import Surface
+from treadgait_ros.problems.surface import Surface
 from treadgait_ros.problems.gait_settings import load_gait_settings
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--meshes", type=int, nargs="+", default=[10, 20, 40])
+    parser.add_argument("--intervals", type=int, nargs="+", default=[10, 20, 40])
     parser.add_argument("--speed", type=float, default=1.2)
     parser.add_argument("--scheme", default=None)
     args = parser.parse_args()
@@ -28,7 +28,7 @@ def main() -> None:
     model = load_model(base.model_file)
     surface = Surface("treadmill", args.speed)
     results, guess = {}, None
-    for n in sorted(args.meshes):
+    for n in sorted(args.intervals):
         predictor = GaitPredictor(model, base.with_overrides(intervals=n))
         results[n] = predictor.predict(surface, guess)
         guess = results[n].half

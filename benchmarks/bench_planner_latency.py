@@ -23,11 +23,8 @@ from pathlib import Path
 
 import yaml
 
-from treadgait_ros.models import load_model
 from treadgait_ros.nodes import use_loopback_defaults
-from treadgait_ros.planning import SolutionCache
-from treadgait_ros.problems.gait_prediction import GaitPredictor
-from treadgait_ros.problems.gait_problem import Surface
+from treadgait_ros.planning import GaitService
 from treadgait_ros.problems.gait_settings import load_gait_settings
 
 SPEEDS = (1.0, 1.3)   # m/s
@@ -36,17 +33,15 @@ BUDGET_MS = 100.0
 
 def seed(folder: Path, intervals: int) -> tuple[float, float]:
     """Solve SPEEDS into a cache at folder; (cold, warm) wall times [s]."""
-    settings = load_gait_settings().with_overrides(intervals=intervals)
-    model = load_model(settings.model_file)
-    cache, predictor = SolutionCache(folder, settings), GaitPredictor(model, settings)
+    service = GaitService(load_gait_settings().with_overrides(intervals=intervals), cache_folder=folder)
     times, guess = [], None
     for speed in SPEEDS:
         start = time.perf_counter()
-        result = predictor.predict(Surface("treadmill", speed), guess)
+        result = service.predict(service.surface(speed), guess)
         times.append(time.perf_counter() - start)
         if not result.measures["converged"]:
             raise SystemExit(f"seed solve at {speed} m/s did not converge ({result.measures['status']})")
-        cache.put(speed, result.half, result.measures)
+        service.cache.put(speed, result.half, result.measures)
         guess = result.half
     return times[0], times[1]
 

@@ -1,6 +1,6 @@
 """Our 1.2 m/s gait prediction beside OpenSim Moco's on the same problem, and a warm re-solve.
 
-    .venv/bin/python -m benchmarks.bench_predict_vs_moco [--mesh 50] [--scheme hermite-simpson]
+    .venv/bin/python -m benchmarks.bench_predict_vs_moco [--intervals 50] [--scheme hermite-simpson]
         [--speed 1.2] [--warm-speed 1.3] [--skip-moco] [--ours-report FILE] [--moco-result FILE]
         [--work DIR] [--out FILE]
 
@@ -37,9 +37,9 @@ from treadgait_ros.io.solution_files import read_solution, write_solution
 from treadgait_ros.models import load_model
 from treadgait_ros.oracle.runner import clean_env, opensim_python
 from treadgait_ros.problems.gait_prediction import JOINT_ANGLES, GaitPredictor
-from treadgait_ros.problems.gait_problem import Surface
+from treadgait_ros.problems.surface import Surface
 from treadgait_ros.problems.gait_settings import load_gait_settings
-from treadgait_ros.problems.naming import value_path
+from treadgait_ros.models.naming import value_path
 
 MOCO_SCRIPT = Path(__file__).with_name("moco_predict.py")
 PERIODICITY = re.compile(r"^bilateral periodicity (.+)\(tf\)=(.+)\(t0\)$")
@@ -191,7 +191,7 @@ def compare(model, report: dict, moco: dict) -> None:
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--mesh", type=int, default=50, help="mesh intervals")
+    parser.add_argument("--intervals", type=int, default=50, help="mesh intervals")
     parser.add_argument("--scheme", default="hermite-simpson")
     parser.add_argument("--speed", type=float, default=1.2, help="m/s")
     parser.add_argument("--warm-speed", type=float, default=1.3, help="m/s")
@@ -205,15 +205,15 @@ def main(argv=None) -> int:
     work.mkdir(parents=True, exist_ok=True)
 
     settings = load_gait_settings().with_overrides(
-        intervals=args.mesh, scheme=args.scheme, tolerance=TOLERANCE, constraint_tolerance=TOLERANCE)
+        intervals=args.intervals, scheme=args.scheme, tolerance=TOLERANCE, constraint_tolerance=TOLERANCE)
     model = load_model(settings.model_file)
     predictor = GaitPredictor(model, settings)
-    report = {"machine": machine(), "mesh_intervals": args.mesh, "scheme": args.scheme,
+    report = {"machine": machine(), "intervals": args.intervals, "scheme": args.scheme,
               "tolerance": TOLERANCE, "surface": "overground", "threads": THREADS}
     if args.ours_report:
         earlier = json.loads(Path(args.ours_report).read_text())
-        if (earlier["mesh_intervals"], earlier["scheme"]) != (args.mesh, args.scheme):
-            parser.error(f"{args.ours_report} is for mesh {earlier['mesh_intervals']}, "
+        if (earlier["intervals"], earlier["scheme"]) != (args.intervals, args.scheme):
+            parser.error(f"{args.ours_report} is for mesh {earlier['intervals']}, "
                          f"scheme {earlier['scheme']}")
         report.update({k: v for k, v in earlier.items() if k.startswith(("ours_", "tracking"))
                        or k.endswith("_over_cold")})

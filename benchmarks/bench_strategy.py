@@ -1,6 +1,6 @@
 """The single-start path beside the solve strategy, cold, at several belt speeds, in one run.
 
-    .venv/bin/python -m benchmarks.bench_strategy [--speeds 0.7 1.2 1.8] [--mesh 50] [--work DIR]
+    .venv/bin/python -m benchmarks.bench_strategy [--speeds 0.7 1.2 1.8] [--intervals 50] [--work DIR]
 
 For each belt speed (treadmill), two cold `treadgait predict` processes of this checkout, one
 after the other: the single-start path of commit 8006428 (track the reference, then descend
@@ -36,7 +36,7 @@ def config_with_starts(folder: Path, starts: list[str]) -> Path:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--speeds", type=float, nargs="+", default=[0.7, 1.2, 1.8])
-    parser.add_argument("--mesh", type=int, default=50)
+    parser.add_argument("--intervals", type=int, default=50)
     parser.add_argument("--work", type=Path, default=None)
     args = parser.parse_args()
     work = args.work or Path(tempfile.mkdtemp(prefix="bench_strategy_"))
@@ -44,11 +44,11 @@ def main() -> None:
     single = config_with_starts(work, ["tracking"])
     results = {}
     for speed in args.speeds:
-        results[f"{speed:g} single"] = run_predict(REPO, work / f"single_{speed:g}", speed, args.mesh,
+        results[f"{speed:g} single"] = run_predict(REPO, work / f"single_{speed:g}", speed, args.intervals,
                                                    config=single)
-        results[f"{speed:g} strategy"] = run_predict(REPO, work / f"strategy_{speed:g}", speed, args.mesh)
+        results[f"{speed:g} strategy"] = run_predict(REPO, work / f"strategy_{speed:g}", speed, args.intervals)
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
-          f"{platform.system()} {platform.release()}; mesh {args.mesh}, treadmill, cold")
+          f"{platform.system()} {platform.release()}; mesh {args.intervals}, treadmill, cold")
     print(f"{'':>14} {'objective':>10} {'step s':>7} {'step m':>7} {'its':>5} {'wall s':>7} "
           f"{'RSS MB':>7}  starts")
     for name, m in results.items():

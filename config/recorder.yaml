@@ -1,18 +1,19 @@
-# Recorder node (treadgait_ros.nodes.recorder): rosbag2 MCAP bags of these topics.
-recorder:
+# Recorder node (treadgait_ros.nodes.recorder): rosbag2 MCAP bags of these topics (relative names
+# resolve in the recorder's namespace, so `-r __ns:=/lab1` records the /lab1 suite).
+/**/recorder:   # any namespace
   ros__parameters:
     topics:
-      - /treadmill/belt_speed_cmd
-      - /treadmill/protocol_status
-      - /gait/solution
-      - /gait/trajectory
-      - /joint_states
-      - /tf
-      - /tf_static
-      - /grf/left
-      - /grf/right
-      - /robot_description
-      - /diagnostics
+      - treadmill/belt_speed_cmd
+      - treadmill/protocol_status
+      - gait/solution
+      - gait/trajectory
+      - joint_states
+      - tf
+      - tf_static
+      - grf/left
+      - grf/right
+      - robot_description
+      - diagnostics
     output: ""                 # bag folder to create; empty: bags/treadgait_<UTC time>
     chunk_size: 1048576        # bytes of messages per chunk (before zstd)
     flush_period: 1.0          # s: a killed recorder loses at most this much

@@ -22,7 +22,7 @@ export MPLBACKEND=Agg
 mkdir -p "$OUT"
 rm -rf "$OUT/bag"
 cat > "$OUT/planner_demo.yaml" <<EOF
-planner:
+/**/planner:
   ros__parameters:
     intervals: $INTERVALS
     cache_folder: $CACHE

@@ -10,7 +10,7 @@ import pytest
 
 from treadgait_ros.models import load_model
 from treadgait_ros.problems.gait_prediction import GaitPredictor
-from treadgait_ros.problems.gait_problem import Surface
+from treadgait_ros.problems.surface import Surface
 from treadgait_ros.problems.gait_settings import load_gait_settings
 
 REPO = Path(__file__).resolve().parents[1]
@@ -18,7 +18,7 @@ COARSE_INTERVALS = 8
 COARSE_SPEED = 1.0   # m/s, treadmill
 COARSE_GROUP = "coarse_gait"   # the xdist group of the files below
 COARSE_GAIT_FILES = {"test_gait.py", "test_gait_strategy.py", "test_planner.py", "test_planner_cache.py",
-                     "test_bag_validate.py"}
+                     "test_bag_validate.py", "test_ros_conventions.py"}
 
 
 LONGEST_FIRST = (COARSE_GROUP, "test_study.py", "test_colcon_build.py")  # minutes each; the rest, seconds

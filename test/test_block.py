@@ -138,8 +138,8 @@ def test_files_and_figures(block_run):
 
 @pytest.mark.parametrize("args, message", [
     (["--motion", "jump"], "unknown motion 'jump'"),
-    (["--mesh", "0"], "got 0"),
-    (["--mesh", "-3"], "got -3"),
+    (["--intervals", "0"], "got 0"),
+    (["--intervals", "-3"], "got -3"),
 ])
 def test_bad_input_is_one_clear_line(tmp_path, args, message):
     proc = subprocess.run([sys.executable, "-m", "treadgait_ros.cli.main", "block", "--out",

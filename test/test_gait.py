@@ -16,10 +16,10 @@ from treadgait_ros.io.solution_files import write_solution
 from treadgait_ros.io.sto import read_sto
 from treadgait_ros.metrics.comparison import rmse
 from treadgait_ros.problems.gait_prediction import GaitPredictor
-from treadgait_ros.problems.gait_problem import Surface
+from treadgait_ros.problems.surface import Surface
 from treadgait_ros.problems.gait_settings import load_gait_settings
 from treadgait_ros.problems.gait_structure import gait_structure
-from treadgait_ros.problems.naming import activation_path, speed_path, value_path
+from treadgait_ros.models.naming import activation_path, speed_path, value_path
 
 SETTINGS = load_gait_settings().with_overrides(intervals=COARSE_INTERVALS)
 BASE = f"treadmill {COARSE_SPEED:g}"          # conftest's coarse gait, predicted cold
@@ -131,7 +131,7 @@ def _cli(*args, timeout=600):
 def test_cli_predict_from_a_guess(tmp_path, runs):
     guess = write_solution(runs[BASE].half, tmp_path / "guess.json")
     out = tmp_path / "p13"
-    proc = _cli("--belt-speed", "1.3", "--mesh", str(COARSE_INTERVALS), "--guess", str(guess), "--out", str(out), "--json")
+    proc = _cli("--belt-speed", "1.3", "--intervals", str(COARSE_INTERVALS), "--guess", str(guess), "--out", str(out), "--json")
     assert proc.returncode == 0, proc.stderr
     m = json.loads(proc.stdout)
     for key in ("converged", "iterations", "solve_time_s", "objective", "step_time_s", "step_length_m",
@@ -188,7 +188,7 @@ def test_cli_reports_a_solve_that_does_not_converge(tmp_path, repo, runs):
         "reference_file: moco2d/referenceCoordinates.sto", f"reference_file: {SETTINGS.reference_file}"))
     guess = write_solution(runs["treadmill 0.7"].half, tmp_path / "guess.json")
     out = tmp_path / "fail"
-    proc = _cli("--belt-speed", "1.6", "--mesh", str(COARSE_INTERVALS), "--guess", str(guess), "--config", str(config),
+    proc = _cli("--belt-speed", "1.6", "--intervals", str(COARSE_INTERVALS), "--guess", str(guess), "--config", str(config),
                 "--out", str(out), "--json")
     assert proc.returncode == 1
     m = json.loads(proc.stdout)

@@ -11,8 +11,8 @@ from treadgait_ros.metrics.gait_cycle import ANGLES, curve_rmse
 from treadgait_ros.problems.gait_cycle import perturbed, reference_guess
 from treadgait_ros.problems.gait_prediction import GaitPredictor, to_surface
 from treadgait_ros.problems.gait_structure import gait_structure
-from treadgait_ros.problems.naming import value_path
-from treadgait_ros.problems.gait_problem import Surface
+from treadgait_ros.models.naming import value_path
+from treadgait_ros.problems.surface import Surface
 from treadgait_ros.problems.gait_strategy import COLD_ORIGINS, check_starts, first_starts, origin
 from treadgait_ros.errors import InputError
 from treadgait_ros.problems.gait_settings import load_gait_settings

@@ -16,11 +16,11 @@ import yaml
 from rosbags.rosbag2 import Reader as RosbagsReader
 
 from ros_env import REPO, TOPIC_TYPES, node, probe, requires_msgs  # noqa: F401 (probe: fixture)
-from treadgait_ros.cli.bag_validate import bag_typestore
+from treadgait_ros.recording.typestore import bag_typestore
 from treadgait_ros.cli.main import main as treadgait
 from treadgait_ros.planning import SolutionCache
 from treadgait_ros.problems.gait_prediction import GaitPredictor
-from treadgait_ros.problems.gait_problem import Surface
+from treadgait_ros.problems.surface import Surface
 from treadgait_ros.recording.reader import BagReader
 
 pytestmark = [pytest.mark.ros, requires_msgs]
@@ -227,7 +227,7 @@ def test_sigint_during_a_solve_stops_promptly_without_a_cache_entry(tmp_path, pr
 
 
 @pytest.mark.parametrize(("args", "expected"), [
-    (("-p", "playback_rate:=0.0"), "planner: error: parameter 'playback_rate' must be > 0 Hz, got 0.0"),
+    (("-p", "playback_rate:=0.0"), "planner: error: parameter 'playback_rate' must lie in [0.1, 1000.0], got 0.0"),
     (("-p", "model_file:=no_such_model.osim"), "planner: error: "),
     (("-p", "intervals:=8.5"), "planner: error: parameter 'intervals':"),
     (("-p", "warmup_speed:=5.0"), "planner: error: parameter 'warmup_speed' 5.0 m/s is outside the admissible range"),

@@ -10,11 +10,12 @@ import numpy as np
 import pytest
 
 from treadgait_ros.models import ModelEdits
-from treadgait_ros.planning import (GaitPlayback, SolutionCache, SolveWorker, cache_key, model_id, plan_from_entry,
-                                    plan_from_result, solution_fields, speed_key)
-from treadgait_ros.planning.cache import CacheEntry
+from treadgait_ros.errors import InputError
+from treadgait_ros.planning import (GaitPlayback, GaitService, SolutionCache, SolveWorker, cache_key, model_id,
+                                    plan_from_result, speed_key)
 from treadgait_ros.problems.gait_settings import load_gait_settings
-from treadgait_ros.problems.naming import value_path
+from treadgait_ros.problems.surface import Surface, SurfaceKind
+from treadgait_ros.models.naming import value_path
 from treadgait_ros.visualization import rest_configuration
 
 SPEED = 1.0
@@ -85,13 +86,15 @@ def test_write_killed_midway_keeps_the_old_entry_and_no_temp_file(tmp_path, solv
     assert sorted(p.name for p in cache.folder.iterdir()) == ["speed_1000.json"]
 
 
-def test_cached_plan_matches_the_solve(solved):
+def test_cached_plan_matches_the_solve(solved, tmp_path):
     settings, model, result = solved
-    plan = plan_from_entry(model, settings, CacheEntry(SPEED, result.half, result.measures))
-    fresh = plan_from_result(result)
+    service = GaitService(settings, cache_folder=tmp_path, model=model)
+    service.cache.put(SPEED, result.half, result.measures)
+    plan = service.cached(service.surface(SPEED))
+    fresh = service.plan(result)
     assert plan.from_cache and not fresh.from_cache
     np.testing.assert_allclose(plan.outputs["grf_r"], fresh.outputs["grf_r"], atol=1e-9)
-    fields = solution_fields(model, plan, "id")
+    fields = service.message_fields(plan)
     n, nq = plan.stride.time.size, model.nq
     assert len(fields["positions"]) == n * nq and fields["grf_left"].shape == (n, 3)
     j = model.coordinate_names.index("knee_angle_r")
@@ -124,11 +127,13 @@ def test_playback_loops_swaps_at_the_same_fraction_and_moves_the_belt(solved):
     assert playback.speed == 1.5 and playback.sample(10.0 + 1.3 * period).phase_s == pytest.approx(0.3 * period)
 
 
-class FakePredictor:
-    """Stands in for GaitPredictor: blocks each prediction until released, records what was asked."""
+class FakeService:
+    """Stands in for GaitService: blocks each prediction until released, records what was asked."""
 
-    def __init__(self, result):
-        self.result, self.asked, self.release = result, [], threading.Event()
+    def __init__(self, result, cache):
+        self.result, self.cache, self.asked, self.release = result, cache, [], threading.Event()
+
+    plan = staticmethod(plan_from_result)
 
     def predict(self, surface, guess=None, progress=None):
         self.asked.append((surface.speed, guess is not None))
@@ -142,21 +147,21 @@ class FakePredictor:
 def test_worker_coalesces_commands_warm_starts_caches_and_stops(tmp_path, solved):
     settings, _, result = solved
     cache = SolutionCache(tmp_path, settings)
-    fake = FakePredictor(result)
+    fake = FakeService(result, cache)
     plans, failures, states = [], [], []
 
     def on_plan(plan):                  # the worker says it is done solving before the gait plays
         states.append(worker.progress.state)
         plans.append(plan)
 
-    worker = SolveWorker(fake, cache, on_plan, lambda s, m: failures.append((s, m)))
+    worker = SolveWorker(fake, on_plan, lambda s, m: failures.append((s, m)))
     worker.start()
     try:
-        worker.request(1.1)
+        worker.request(belt(1.1))
         assert wait_for(lambda: worker.progress.state == "solving")
         for speed in (1.2, 1.3, 1.4):                     # arrive while 1.1 solves
-            worker.request(speed, settle=0.2)
-        worker.request(0.9, keep=True)                    # a service call is never coalesced away
+            worker.request(belt(speed), settle=0.2)
+        worker.request(belt(0.9), keep=True)                    # a service call is never coalesced away
         fake.release.set()
         assert wait_for(lambda: len(plans) == 3)
         assert fake.asked == [(1.1, False), (0.9, True), (1.4, True)]  # cold only when uncached
@@ -164,7 +169,7 @@ def test_worker_coalesces_commands_warm_starts_caches_and_stops(tmp_path, solved
         assert states == ["idle"] * 3
         assert failures == [] and wait_for(lambda: worker.progress.state == "idle")
         fake.release.clear()
-        worker.request(1.7)
+        worker.request(belt(1.7))
         assert wait_for(lambda: worker.progress.state == "solving")
     finally:
         started = time.monotonic()
@@ -174,17 +179,18 @@ def test_worker_coalesces_commands_warm_starts_caches_and_stops(tmp_path, solved
 
 def test_worker_reports_failures_and_keeps_going(tmp_path, solved):
     settings, _, result = solved
-    fake = FakePredictor(replace(result, half=replace(result.half, success=False, status="Maximum_Iterations")))
+    fake = FakeService(replace(result, half=replace(result.half, success=False, status="Maximum_Iterations")),
+                       SolutionCache(tmp_path, settings))
     fake.release.set()
     failures = []
-    worker = SolveWorker(fake, SolutionCache(tmp_path, settings), lambda p: None,
+    worker = SolveWorker(fake, lambda p: None,
                          lambda s, m: failures.append((s, m, worker.progress.state)))
     worker.start()
     try:
-        worker.request(1.2)
+        worker.request(belt(1.2))
         assert wait_for(lambda: len(failures) == 1)
         assert "did not converge" in failures[0][1] and failures[0][2] == "idle"
-        worker.request(1.3)
+        worker.request(belt(1.3))
         assert wait_for(lambda: len(failures) == 2)
     finally:
         assert worker.stop(5.0)
@@ -198,17 +204,38 @@ def test_worker_plays_a_gait_it_cannot_cache(tmp_path, solved, monkeypatch):
         raise OSError(28, "No space left on device")
 
     monkeypatch.setattr(cache, "put", full)
-    fake = FakePredictor(result)
+    fake = FakeService(result, cache)
     fake.release.set()
     plans, failures = [], []
-    worker = SolveWorker(fake, cache, plans.append, lambda s, m: failures.append((s, m)))
+    worker = SolveWorker(fake, plans.append, lambda s, m: failures.append((s, m)))
     worker.start()
     try:
-        worker.request(1.2)
+        worker.request(belt(1.2))
         assert wait_for(lambda: failures)
         assert [p.speed for p in plans] == [1.2] and "solved, but not cached" in failures[0][1]
     finally:
         assert worker.stop(5.0)
+
+
+def belt(speed: float) -> Surface:
+    return Surface(SurfaceKind.TREADMILL, speed)
+
+
+def test_the_door_checks_a_speed_once_and_shares_problems_across_limit_changes(solved, tmp_path):
+    settings, model, _ = solved
+    service = GaitService(settings, cache_folder=tmp_path, model=model)
+    with pytest.raises(InputError, match=r"belt speed 2.5 m/s is outside the admissible range \[0.5, 2.0\]"):
+        service.surface(2.5)
+    with pytest.raises(InputError, match=r"walking speed 0.1 m/s"):
+        service.surface(0.1, "overground")
+    wider = service.with_settings(speed_limits=(0.2, 3.0))
+    assert wider.surface(2.5).speed == 2.5 and wider.predictor is service.predictor
+    assert wider.cache.folder == service.cache.folder                    # limits never change a solution
+    finer = service.with_settings(intervals=settings.intervals + 2)
+    assert finer.predictor is not service.predictor and finer.cache.folder != service.cache.folder
+    assert finer.model is service.model
+    with pytest.raises(InputError, match="speed_limits must satisfy"):
+        service.with_settings(speed_limits=(2.0, 1.0))
 
 
 def wait_for(predicate, timeout: float = 10.0) -> bool:

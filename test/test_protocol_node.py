@@ -113,8 +113,8 @@ def test_services_start_pause_resume_stop(tmp_path, probe):
     [
         ({"stages": [{"speed": 1.0, "duration": 5}, {"speed": 1.2, "duration": 2, "ramp": 3}]},
          "stage 1: field 'ramp' = 3.0 s is longer than its duration 2.0 s"),
-        ({"stages": [{"speed": 1.0, "duration": 5}, {"speed": 100.0, "duration": 5}]},
-         "stage 1: field 'speed' = 100.0 m/s exceeds the limit 3.0 m/s"),
+        ({"stages": [{"speed": 1.0, "duration": 5}, {"speed": 2.5, "duration": 5}]},   # the planner would reject it
+         "stage 1: field 'speed' = 2.5 m/s is outside the admissible range [0.5, 2.0] m/s"),
         ("stages: [{speed: .nan, duration: 5}]\n", "stage 0: field 'speed' must be finite"),
     ],
     ids=["ramp", "speed-limit", "nan"],

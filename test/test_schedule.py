@@ -5,6 +5,7 @@ import pytest
 
 from treadgait_ros.errors import InputError
 from treadgait_ros.protocols.clock import ProtocolClock, State
+from treadgait_ros.problems.gait_settings import load_gait_settings
 from treadgait_ros.protocols.schedule import load_schedule, schedule_from_dict
 
 SCHEDULES = Path(__file__).resolve().parents[1] / "config" / "schedules"
@@ -49,12 +50,12 @@ def test_belt_speed_is_piecewise_linear_and_continuous():
         ([{"speed": 1.0}], r"stage 0: missing field 'duration'"),
         ([{"speed": 1.0, "duration": 5, "rampe": 1}], r"stage 0: unknown field 'rampe'"),
         ([{"speed": 1.0, "duration": 5}, [1.0, 5]], r"stage 1: must be a mapping"),
-        ([{"speed": 100.0, "duration": 5}], r"stage 0: field 'speed' = 100.0 m/s exceeds the limit 3.0"),
+        ([{"speed": 100.0, "duration": 5}], r"stage 0: field 'speed' = 100.0 m/s is outside the admissible range"),
     ],
 )
 def test_bad_stages_name_stage_and_field(stages, expected):
     with pytest.raises(InputError, match=expected):
-        schedule_from_dict({"stages": stages}, max_speed=3.0)
+        schedule_from_dict({"stages": stages}, check_speed=load_gait_settings().check_speed)
 
 
 @pytest.mark.parametrize(
@@ -100,3 +101,11 @@ def test_clock_runs_pauses_resumes_stops_and_finishes():
     assert clock.state is State.STOPPED and clock.elapsed(400.0) == pytest.approx(1.5)
     with pytest.raises(InputError, match="cannot resume: protocol is STOPPED"):
         clock.resume(400.0)
+
+
+def test_start_speed_outside_the_limits_is_refused_unless_at_rest():
+    check = load_gait_settings().check_speed
+    stages = [{"speed": 1.0, "duration": 5}]
+    assert schedule_from_dict({"stages": stages, "start_speed": 0.0}, check_speed=check).start_speed == 0.0
+    with pytest.raises(InputError, match=r"field 'start_speed' = 2.4 m/s is outside the admissible range"):
+        schedule_from_dict({"stages": stages, "start_speed": 2.4}, check_speed=check)

@@ -17,7 +17,7 @@ from treadgait_ros.studies.study_settings import load_study_settings
 def study(tmp_path_factory):
     out = tmp_path_factory.mktemp("study")
     proc = subprocess.run([sys.executable, "-m", "treadgait_ros.cli.main", "study", "--out", str(out),
-                           "--mesh", "8"], capture_output=True, text=True, timeout=1200)
+                           "--intervals", "8"], capture_output=True, text=True, timeout=1200)
     return out, proc
 
 

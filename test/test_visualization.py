@@ -14,7 +14,7 @@ from treadgait_ros.errors import InputError, ModelError
 from treadgait_ros.models import load_model
 from treadgait_ros.models.model import Model
 from treadgait_ros.models.spec import Offset
-from treadgait_ros.problems.naming import value_path
+from treadgait_ros.models.naming import value_path
 from treadgait_ros.visualization import (
     belt_transform,
     body_transforms,

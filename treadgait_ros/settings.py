@@ -32,7 +32,7 @@ def config_dir() -> Path:
 
 
 def load_parameters(path, node: str) -> dict:
-    """The ros__parameters mapping of `node` in a ROS parameter YAML file (or of '/**')."""
+    """The ros__parameters mapping of `node` in a ROS parameter YAML file (or of '/**/node', '/**')."""
     path = Path(path)
     if not path.is_file():
         raise InputError(f"no such settings file: {path}")
@@ -40,7 +40,7 @@ def load_parameters(path, node: str) -> dict:
         data = yaml.safe_load(path.read_text()) or {}
     except yaml.YAMLError as err:
         raise InputError(f"{path}: not valid YAML ({err})") from None
-    for key in (node, "/**"):
+    for key in (node, f"/**/{node}", "/**"):
         section = data.get(key) if isinstance(data, dict) else None
         if isinstance(section, dict) and isinstance(section.get("ros__parameters"), dict):
             return section["ros__parameters"]

@@ -22,7 +22,7 @@ def add_parser(subparsers) -> None:
                               description=__doc__)
     p.add_argument("--motion", default="all", help="fall, rotate, translate or all (default all)")
     p.add_argument("--out", required=True, type=Path, help="output folder (created)")
-    p.add_argument("--mesh", type=int, default=None, help="mesh intervals for every motion")
+    p.add_argument("--intervals", type=int, default=None, help="mesh intervals for every motion")
     p.add_argument("--config", type=Path, default=None, help="settings YAML (default config/block.yaml)")
     p.add_argument("--json", action="store_true", help="print one JSON object of measures on stdout")
     p.set_defaults(func=run)
@@ -34,7 +34,7 @@ def run(args) -> int:
     if any(m not in MOTIONS for m in motions):
         raise InputError(f"unknown motion {args.motion!r}: use fall, rotate, translate or all")
     params = load_parameters(args.config, "treadgait_block") if args.config else None
-    study = load_block_study(params, intervals=args.mesh)
+    study = load_block_study(params, intervals=args.intervals)
     out = output_dir(args.out)
     model = load_model(study.model_file)
     summary = {}

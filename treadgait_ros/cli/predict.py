@@ -9,18 +9,15 @@ from treadgait_ros.cli.outputs import output_dir
 from treadgait_ros.cli.progress import print_progress
 from treadgait_ros.io.gait_files import write_gait_result
 from treadgait_ros.io.solution_files import read_solution
-from treadgait_ros.models import ModelEdits, load_model
+from treadgait_ros.planning import GaitService
 from treadgait_ros.plotting.gait_figure import gait_figure
-from treadgait_ros.problems.gait_prediction import predict_gait
-from treadgait_ros.problems.gait_problem import Surface
-from treadgait_ros.problems.gait_settings import load_gait_settings
 from treadgait_ros.problems.gait_strategy import first_starts
-from treadgait_ros.settings import load_parameters
+from treadgait_ros.problems.surface import SurfaceKind
 
 JSON_KEYS = ("converged", "status", "iterations", "solve_time_s", "objective", "step_time_s",
              "step_length_m", "heel_to_heel_m", "peak_vgrf_bw", "peak_anterior_grf_bw",
              "peak_hip_extension_deg", "peak_ankle_plantarflexion_deg", "mean_com_speed_ground_mps",
-             "mean_vgrf_bw", "belt_speed_mps", "walking_speed_mps", "surface", "mesh_intervals",
+             "mean_vgrf_bw", "belt_speed_mps", "walking_speed_mps", "surface", "intervals",
              "chosen_start", "chosen_index", "starts_tried", "starts_converged", "objective_range",
              "max_joint_rmse_to_chosen_deg", "starts")
 
@@ -33,7 +30,7 @@ def add_parser(subparsers) -> None:
                    help="belt speed, m/s (positive: belt moves posteriorly); with --overground "
                         "the walking speed")
     p.add_argument("--overground", action="store_true", help="walk on fixed ground instead")
-    p.add_argument("--mesh", type=int, default=None, help="mesh intervals (default config/gait.yaml)")
+    p.add_argument("--intervals", type=int, default=None, help="mesh intervals (default config/gait.yaml)")
     p.add_argument("--guess", type=Path, default=None,
                    help="initial guess: a half_cycle.json / .sto from an earlier solve (skips tracking)")
     p.add_argument("--starts", type=int, default=None,
@@ -48,20 +45,15 @@ def add_parser(subparsers) -> None:
 
 def run(args) -> int:
     """Solve, write files and figures, print measures; exit 1 when IPOPT did not converge."""
-    params = load_parameters(args.config, "treadgait_gait") if args.config else None
-    settings = load_gait_settings(params).with_overrides(intervals=args.mesh,
-                                                          model_file=args.model)
+    service = GaitService.from_files(args.config, args.model, args.edits, intervals=args.intervals)
     if args.starts is not None:
         which = "warm_starts" if args.guess else "starts"
-        settings = settings.with_overrides(
-            **{which: first_starts(getattr(settings, which), args.starts)})
-    surface = Surface("overground" if args.overground else "treadmill", args.belt_speed)
-    settings.check_speed(surface.speed, "walking speed" if args.overground else "belt speed")
+        service = service.with_settings(**{which: first_starts(getattr(service.settings, which), args.starts)})
+    surface = service.surface(args.belt_speed, SurfaceKind.OVERGROUND if args.overground else SurfaceKind.TREADMILL)
     guess = read_solution(args.guess) if args.guess else None
     out = output_dir(args.out)
-    edits = ModelEdits.from_yaml(args.edits) if args.edits else None
-    model = load_model(settings.model_file, edits)
-    result = predict_gait(model, settings, surface, guess, print_progress(f"{surface.kind} {surface.speed:g} m/s"))
+    model = service.model
+    result = service.predict(surface, guess, print_progress(f"{surface.kind} {surface.speed:g} m/s"))
     write_gait_result(result, out)
     label = f"{surface.kind} {surface.speed:g} m/s"
     gait_figure(model, {label: result}, out / "gait.png", title=f"Predicted gait, {label}")

@@ -6,6 +6,7 @@ from pathlib import Path
 from treadgait_ros.cli.outputs import output_dir
 from treadgait_ros.cli.progress import print_progress
 from treadgait_ros.models import load_model
+from treadgait_ros.planning import GaitService
 from treadgait_ros.problems.block_motions import load_block_study
 from treadgait_ros.problems.gait_settings import load_gait_settings
 from treadgait_ros.reports.study_report import write_study
@@ -19,7 +20,7 @@ def add_parser(subparsers) -> None:
     p = subparsers.add_parser("study", help="block, tracking, three belt speeds, overground, report",
                               description=__doc__)
     p.add_argument("--out", required=True, type=Path, help="output folder (created)")
-    p.add_argument("--mesh", type=int, default=None, help="gait mesh intervals (default config/gait.yaml)")
+    p.add_argument("--intervals", type=int, default=None, help="gait mesh intervals (default config/gait.yaml)")
     p.add_argument("--config", type=Path, default=None,
                    help="study settings YAML: belt speeds, step-time bounds (default config/study.yaml)")
     p.set_defaults(func=run)
@@ -28,12 +29,12 @@ def add_parser(subparsers) -> None:
 def run(args) -> int:
     """Run the study and write report.md; exit 1 when any solve did not converge."""
     study = load_study_settings(load_parameters(args.config, "treadgait_study") if args.config else None)
-    settings = study.gait_settings(load_gait_settings().with_overrides(intervals=args.mesh))
+    service = GaitService(study.gait_settings(load_gait_settings().with_overrides(intervals=args.intervals)))
     block_study = load_block_study()
     out = output_dir(args.out)
-    block_model, gait_model = load_model(block_study.model_file), load_model(settings.model_file)
-    result = run_study(block_model, block_study, gait_model, settings, study, print_progress("study"))
-    report = write_study(block_model, gait_model, settings, result, out)
+    block_model = load_model(block_study.model_file)
+    result = run_study(block_model, block_study, service, study, print_progress("study"))
+    report = write_study(block_model, service.model, service.settings, result, out)
     print(f"report: {report}")
     runs = [m.measures for m in result.block.values()] + [r.measures for r in result.treadmill.values()]
     runs += [result.overground.measures, result.overground_from_treadmill.measures,

@@ -11,6 +11,7 @@ from treadgait_ros.collocation.solution import Solution
 from treadgait_ros.collocation.solver import (
     ConvergenceError,
     IterationInfo,
+    NlpSolver,
     SolverOptions,
     require_success,
     solve,
@@ -19,7 +20,7 @@ from treadgait_ros.collocation.solver import (
 from treadgait_ros.collocation.transcription import Method, Transcription, check_intervals
 
 __all__ = [
-    "ConvergenceError", "IterationInfo", "Method", "OptimalControlProblem", "Solution",
+    "ConvergenceError", "IterationInfo", "Method", "NlpSolver", "OptimalControlProblem", "Solution",
     "SolverOptions", "Transcription", "check_intervals", "require_success", "solve",
     "solve_transcription",
 ]

@@ -132,51 +132,71 @@ class _IterationCallback(ca.Callback):
             return [1]
 
 
-def _solver(tr: Transcription, options: SolverOptions, warm: bool):
-    """The IPOPT solver of a transcription for these options, built once and kept with it."""
-    key = (repr(options), warm)
-    if key not in tr.solvers:
-        callback = _IterationCallback(tr.w.numel(), tr.g.numel(), tr.lbg, tr.ubg)
-        ipopt = {**WARM_START, **options.ipopt()} if warm else options.ipopt()  # options win
-        opts = {"ipopt": ipopt, "print_time": False, "error_on_fail": False,
-                "iteration_callback": callback, **tr.nlp.solver_options()}
-        nlp = {"x": tr.w, "f": tr.objective, "g": tr.g}
-        name = "solver_" + "_".join(re.findall(r"[A-Za-z0-9]+", tr.ocp.name))
-        tr.solvers[key] = (ca.nlpsol(name, "ipopt", nlp, opts), callback)
-    return tr.solvers[key]
+class NlpSolver:
+    """Solves one Transcription with IPOPT: a solver per options (and warm start or not), built
+    on first use and kept; build_time_s [s] counts those builds."""
+
+    def __init__(self, transcription: Transcription):
+        self.transcription = transcription
+        self.build_time_s = 0.0
+        self._built: dict = {}
+
+    def _ipopt(self, options: SolverOptions, warm: bool):
+        """The IPOPT solver and its iteration callback for these options."""
+        key = (repr(options), warm)
+        if key not in self._built:
+            tr = self.transcription
+            built = time.perf_counter()
+            callback = _IterationCallback(tr.w.numel(), tr.g.numel(), tr.lbg, tr.ubg)
+            ipopt = {**WARM_START, **options.ipopt()} if warm else options.ipopt()  # options win
+            opts = {"ipopt": ipopt, "print_time": False, "error_on_fail": False,
+                    "iteration_callback": callback, **tr.nlp.solver_options()}
+            nlp = {"x": tr.w, "f": tr.objective, "g": tr.g}
+            name = "solver_" + "_".join(re.findall(r"[A-Za-z0-9]+", tr.ocp.name))
+            self._built[key] = (ca.nlpsol(name, "ipopt", nlp, opts), callback)
+            self.build_time_s += time.perf_counter() - built
+        return self._built[key]
+
+    def solve(self, guess: Solution | None = None, options: SolverOptions | None = None,
+              progress: Callable[[IterationInfo], bool | None] | None = None,
+              parameters: dict | None = None) -> Solution:
+        """Solve from a guess with the parameters held at `parameters` (name -> value) for
+        this solve only; the solution (last iterate on failure)."""
+        tr = self.transcription
+        options = options or SolverOptions()
+        lbw, ubw = tr.bounds(parameters)
+        w0 = tr.initial_guess(guess, parameters)
+        warm = tr.warm_multipliers(guess) if options.warm_start else None
+        before = self.build_time_s
+        solver, callback = self._ipopt(options, warm is not None)
+        callback.reset(progress)
+        start = time.perf_counter()
+        result = solver(x0=w0, lbx=lbw, ubx=ubw, lbg=tr.lbg, ubg=tr.ubg, **(warm or {}))
+        elapsed = time.perf_counter() - start
+        if callback.error is not None:
+            raise callback.error
+        stats = solver.stats()
+        w = np.asarray(result["x"]).ravel()
+        sol = tr.to_solution(w)
+        sol.objective = float(result["f"])
+        sol.iterations = int(stats.get("iter_count", 0))
+        sol.status = str(stats.get("return_status", "unknown"))
+        sol.success = bool(stats.get("success", False))
+        sol.solve_time_s = elapsed
+        sol.meta["ipopt_tol"] = options.tol
+        sol.meta["warm_start"] = warm is not None
+        sol.meta["build_time_s"] = self.build_time_s - before  # 0 when the solver was already built
+        sol.multipliers = {"layout": tr.layout, "lam_x": np.asarray(result["lam_x"]).ravel(),
+                           "lam_g": np.asarray(result["lam_g"]).ravel()}
+        return sol
 
 
 def solve_transcription(tr: Transcription, guess: Solution | None = None,
                         options: SolverOptions | None = None,
-                        progress: Callable[[IterationInfo], bool | None] | None = None) -> Solution:
-    """Solve one Transcription from a guess; returns the solution (last iterate on failure)."""
-    options = options or SolverOptions()
-    w0 = tr.initial_guess(guess)
-    warm = tr.warm_multipliers(guess) if options.warm_start else None
-    built = time.perf_counter()
-    solver, callback = _solver(tr, options, warm is not None)
-    build_time = time.perf_counter() - built
-    tr.build_time_s += build_time
-    callback.reset(progress)
-    start = time.perf_counter()
-    result = solver(x0=w0, lbx=tr.lbw, ubx=tr.ubw, lbg=tr.lbg, ubg=tr.ubg, **(warm or {}))
-    elapsed = time.perf_counter() - start
-    if callback.error is not None:
-        raise callback.error
-    stats = solver.stats()
-    w = np.asarray(result["x"]).ravel()
-    sol = tr.to_solution(w)
-    sol.objective = float(result["f"])
-    sol.iterations = int(stats.get("iter_count", 0))
-    sol.status = str(stats.get("return_status", "unknown"))
-    sol.success = bool(stats.get("success", False))
-    sol.solve_time_s = elapsed
-    sol.meta["ipopt_tol"] = options.tol
-    sol.meta["warm_start"] = warm is not None
-    sol.meta["build_time_s"] = build_time  # 0 when the solver was already built
-    sol.multipliers = {"layout": tr.layout, "lam_x": np.asarray(result["lam_x"]).ravel(),
-                       "lam_g": np.asarray(result["lam_g"]).ravel()}
-    return sol
+                        progress: Callable[[IterationInfo], bool | None] | None = None,
+                        parameters: dict | None = None) -> Solution:
+    """Solve one Transcription once (NlpSolver.solve with a solver of its own)."""
+    return NlpSolver(tr).solve(guess, options, progress, parameters)
 
 
 def solve(ocp: OptimalControlProblem, method: Method | None = None, guess: Solution | None = None,

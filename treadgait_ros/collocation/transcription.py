@@ -58,16 +58,17 @@ class Method:
 
     scheme: str = "hermite-simpson"
     intervals: int = 50
-    mesh: tuple[float, ...] | None = None
+    interval_lengths: tuple[float, ...] | None = None
 
     def interval_fractions(self) -> np.ndarray:
         """Normalized interval lengths (sum 1)."""
         check_intervals(self.intervals)
-        if self.mesh is None:
+        if self.interval_lengths is None:
             return np.full(self.intervals, 1.0 / self.intervals)
-        h = np.asarray(self.mesh, dtype=float)
+        h = np.asarray(self.interval_lengths, dtype=float)
         if h.size != self.intervals or np.any(~np.isfinite(h)) or np.any(h <= 0):
-            raise InputError(f"mesh must hold {self.intervals} positive lengths, got {self.mesh!r}")
+            raise InputError(f"interval_lengths must hold {self.intervals} positive lengths, "
+                             f"got {self.interval_lengths!r}")
         return h / h.sum()
 
 
@@ -104,10 +105,8 @@ class Transcription:
         self.controls = ocp.of_kind("control")
         self.params = ocp.of_kind("parameter")
         self.implicit = ocp.implicit_state_names()
-        self.solvers: dict = {}  # built IPOPT solvers by options (see solver._solver)
         self._build()
-        # s spent building: this NLP and its derivatives (once), its IPOPT solvers (added by
-        # solver.solve_transcription as each is built)
+        # s spent building this NLP and its derivatives (its IPOPT solvers: solver.NlpSolver)
         self.build_time_s = time.perf_counter() - built
 
     # ---- layout of the unknowns --------------------------------------------------------------
@@ -351,20 +350,25 @@ class Transcription:
             lbw[start], ubw[start] = np.array(self.ocp.tf_bounds) / self.ocp.tf_scale
         self.lbw, self.ubw = lbw, ubw
 
-    def fix_parameter(self, name: str, value: float) -> None:
-        """Hold a parameter at value for the next solves (its bounds become [value, value])."""
-        var = self.ocp.variable(name)
-        if var.kind != "parameter":
-            raise InputError(f"{name!r} is a {var.kind}, not a parameter")
-        if not var.lower <= value <= var.upper:
-            raise InputError(f"parameter {name} = {value!r} lies outside [{var.lower}, {var.upper}]")
-        i = self.offsets["P"][0] + self.params.index(var)
-        self.lbw[i] = self.ubw[i] = value / var.scale
+    def bounds(self, parameters: dict | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Scaled bounds (lbw, ubw) of the unknowns, parameters held at `parameters` (name ->
+        value, in the parameter's unit) for one solve; the transcription keeps no value."""
+        lbw, ubw = self.lbw.copy(), self.ubw.copy()
+        for name, value in (parameters or {}).items():
+            var = self.ocp.variable(name)
+            if var.kind != "parameter":
+                raise InputError(f"{name!r} is a {var.kind}, not a parameter")
+            if not var.lower <= value <= var.upper:
+                raise InputError(f"parameter {name} = {value!r} lies outside [{var.lower}, {var.upper}]")
+            i = self.offsets["P"][0] + self.params.index(var)
+            lbw[i] = ubw[i] = value / var.scale
+        return lbw, ubw
 
     # ---- guesses and solutions ---------------------------------------------------------------
-    def initial_guess(self, guess: Solution | None) -> np.ndarray:
+    def initial_guess(self, guess: Solution | None, parameters: dict | None = None) -> np.ndarray:
         """The scaled NLP start point: constants from the variables, overridden by a guess
-        solution interpolated in normalized time onto this mesh (any mesh, any duration)."""
+        solution interpolated in normalized time onto this mesh (any mesh, any duration),
+        within the bounds (parameters held as in `bounds`)."""
         ocp = self.ocp
         tf = ocp.tf_guess
         values = {}
@@ -401,7 +405,7 @@ class Transcription:
             w[start + i] = val / v.scale
         if ocp.free_final_time:
             w[self.offsets["TF"][0]] = tf / ocp.tf_scale
-        return np.clip(w, self.lbw, self.ubw)
+        return np.clip(w, *self.bounds(parameters))
 
     def warm_multipliers(self, guess: Solution | None) -> dict | None:
         """The guess's multipliers when they belong to this NLP layout, else None."""

@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from treadgait_ros.metrics.comparison import rmse
-from treadgait_ros.problems.naming import value_path
+from treadgait_ros.models.naming import value_path
 
 ROTATIONAL = {"block_rz"}
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from treadgait_ros.metrics.comparison import rmse
-from treadgait_ros.problems.naming import value_path
+from treadgait_ros.models.naming import value_path
 
 ANGLES = ("hip_flexion_r", "knee_angle_r", "ankle_angle_r")
 CURVES = ANGLES + ("vgrf_r", "hgrf_r")

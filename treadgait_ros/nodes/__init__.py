@@ -1,28 +1,16 @@
 """ROS 2 nodes: thin adapters between the graph (topics, services) and the library.
 
-The names below are the graph's interface; remap them with `--ros-args -r from:=to`.
+The graph's names are in treadgait_ros.graph (relative: namespaces and remapping work).
 """
 from __future__ import annotations
 
 import importlib
 import os
+import re
 from pathlib import Path
 
 from treadgait_ros.errors import InputError
 from treadgait_ros.settings import config_dir
-
-BELT_SPEED_TOPIC = "/treadmill/belt_speed_cmd"        # std_msgs/Float64, m/s, + = belt moving posteriorly
-PROTOCOL_STATUS_TOPIC = "/treadmill/protocol_status"  # treadgait_msgs/ProtocolStatus
-PROTOCOL_SERVICE_PREFIX = "/treadmill/protocol/"      # + start | pause | resume | stop (std_srvs/Trigger)
-SOLUTION_TOPIC = "/gait/solution"                     # treadgait_msgs/GaitSolution (latched)
-TRAJECTORY_TOPIC = "/gait/trajectory"                 # trajectory_msgs/JointTrajectory (latched)
-SOLVE_SERVICE = "/gait/solve"                         # treadgait_msgs/SolveGait
-JOINT_STATES_TOPIC = "/joint_states"                  # sensor_msgs/JointState, playback
-TF_TOPIC, TF_STATIC_TOPIC = "/tf", "/tf_static"       # tf2_msgs/TFMessage
-GRF_TOPICS = {"left": "/grf/left", "right": "/grf/right"}  # geometry_msgs/WrenchStamped
-DESCRIPTION_TOPIC = "/robot_description"              # std_msgs/String, URDF (latched)
-DIAGNOSTICS_TOPIC = "/diagnostics"                    # diagnostic_msgs/DiagnosticArray
-
 
 def resolve_config_file(value: str, subfolder: str, parameter: str) -> Path:
     """A file named by a parameter: the path as given, else under config/<subfolder>/."""
@@ -51,13 +39,26 @@ def use_loopback_defaults() -> None:
     os.environ.setdefault("FASTRTPS_DEFAULT_PROFILES_FILE", str(config_dir() / "fastdds_loopback.xml"))
 
 
-def declare(node, name: str, default, description: str):
-    """Declare a parameter of node with a default and a description; its value. A value of the
-    wrong type (e.g. 20 for a float) is an InputError naming the parameter."""
-    from rcl_interfaces.msg import ParameterDescriptor
-    from rclpy.exceptions import InvalidParameterTypeException
+def declare(node, name: str, default, description: str, *, low=None, high=None, dynamic: bool = False):
+    """Declare a parameter of node: its value. The descriptor carries the description, the
+    admissible range [low, high] (numbers) and read_only unless `dynamic` (then the node's
+    set-parameters callback decides). A value of the wrong type (e.g. 20 for a float) or out of
+    range is an InputError naming the parameter."""
+    from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+    from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 
+    descriptor = ParameterDescriptor(description=description, read_only=not dynamic)
+    if low is not None:
+        if isinstance(default, int) and not isinstance(default, bool):
+            descriptor.integer_range = [IntegerRange(from_value=int(low), to_value=int(high), step=1)]
+        else:
+            descriptor.floating_point_range = [FloatingPointRange(from_value=float(low), to_value=float(high),
+                                                                  step=0.0)]
     try:
-        return node.declare_parameter(name, default, ParameterDescriptor(description=description)).value
+        return node.declare_parameter(name, default, descriptor).value
     except InvalidParameterTypeException as err:
         raise InputError(f"parameter '{name}': {err}") from err
+    except InvalidParameterValueException as err:
+        given = re.search(r"value \((.*?)\) for parameter", str(err))
+        raise InputError(f"parameter '{name}' must lie in [{low}, {high}], got "
+                         f"{given.group(1) if given else 'another value'}") from None

@@ -1,24 +1,34 @@
 """Start, spin and stop a node the same way in every console script.
 
 create() turns a bad parameter or model (TreadgaitError) into one line on stderr and exit
-code 2; spin_while() and the planner's executor stop quietly on Ctrl-C, SIGTERM (rclpy's
-handler) or a context that shut down while spinning.
+code 2; spin_while() and the planner's executor (inside quiet_shutdown()) stop quietly on
+Ctrl-C, SIGTERM (rclpy's handler) or a context that shut down while spinning.
 """
 from __future__ import annotations
 
 import sys
 from collections.abc import Callable
+from contextlib import contextmanager
 
 import rclpy
-from rclpy._rclpy_pybind11 import RCLError
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 
 from treadgait_ros.errors import TreadgaitError
 from treadgait_ros.nodes import use_loopback_defaults
 
-# What ends a spin without being an error.
-SHUTDOWN = (KeyboardInterrupt, ExternalShutdownException, RCLError)
+
+@contextmanager
+def quiet_shutdown():
+    """End a spin silently when asked to stop: Ctrl-C, SIGTERM, or any error raised once the
+    context has shut down (the wait set's complaint about it); other errors propagate."""
+    try:
+        yield
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except Exception:
+        if rclpy.ok():
+            raise
 
 
 def create(name: str, factory: Callable, args=None):
@@ -35,11 +45,9 @@ def create(name: str, factory: Callable, args=None):
 
 def spin_while(node, keep_going: Callable[[], bool], timeout_sec: float = 0.1) -> None:
     """Spin node until keep_going() is false or the process is asked to stop."""
-    try:
+    with quiet_shutdown():
         while rclpy.ok() and keep_going():
             rclpy.spin_once(node, timeout_sec=timeout_sec)
-    except SHUTDOWN:
-        pass
 
 
 def flush(publishers, timeout_s: float = 2.0) -> None:

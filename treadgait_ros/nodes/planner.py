@@ -1,20 +1,25 @@
 """Planner node: predicted gait for the commanded belt speed, published and played back in real time.
 
-Subscribes to std_msgs/Float64 /treadmill/belt_speed_cmd [m/s, + = belt moving posteriorly];
+Subscribes to std_msgs/Float64 treadmill/belt_speed_cmd [m/s, + = belt moving posteriorly];
 a NaN, negative or out-of-limit command is logged as an error and ignored. A new speed is served
 from the disk cache at once, else solved in the worker thread (planning.worker: the latest command
 only, once it has held `settle_time` s, warm-started from the nearest cached gait). Serves
-treadgait_msgs/SolveGait /gait/solve. A new gait (served or solved) is played and published unless
-the commanded speed's gait already plays (a late solve of an older command is only cached). Publishes:
-  /gait/solution      treadgait_msgs/GaitSolution (transient local)
-  /gait/trajectory    trajectory_msgs/JointTrajectory, the stride (transient local)
+treadgait_msgs/SolveGait gait/solve. A new gait (served or solved) is played and published unless
+the commanded speed's gait already plays (a late solve of an older command is only cached). Names
+are relative to the node's namespace (nodes/__init__). Publishes:
+  gait/solution       treadgait_msgs/GaitSolution (latched)
+  gait/trajectory     trajectory_msgs/JointTrajectory, the stride (latched)
 and at `playback_rate` the gait playing (the last good one while a solve runs; planning.playback):
-  /joint_states       sensor_msgs/JointState (coordinates, then the belt joint)
-  /tf                 tf2_msgs/TFMessage, frames of the URDF (REP 103, root "treadmill")
-  /grf/left, /grf/right  geometry_msgs/WrenchStamped on each foot, frame "treadmill" (ROS axes),
+  joint_states        sensor_msgs/JointState (coordinates, then the belt joint)
+  tf                  tf2_msgs/TFMessage, frames of the URDF (REP 103, root "treadmill")
+  grf/left, grf/right geometry_msgs/WrenchStamped on each foot, frame "treadmill" (ROS axes),
                       torque about the treadmill origin
-once: /tf_static (fixed joints) and /robot_description (URDF of the model), both transient local;
-at `status_rate`: /diagnostics diagnostic_msgs/DiagnosticArray with the solver's progress.
+once: tf_static (fixed joints) and robot_description (URDF of the model), both latched;
+at `status_rate`: diagnostics diagnostic_msgs/DiagnosticArray with the solver's progress.
+
+Parameters `intervals`, `tolerance` and `speed_limits` (defaults: the gait settings') change at
+run time: a change is checked like the settings file and applied from the next solve, or refused
+with the reason. The others are read at startup (read-only).
 """
 from __future__ import annotations
 
@@ -30,10 +35,10 @@ import rclpy
 from builtin_interfaces.msg import Duration
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import TransformStamped, Vector3, WrenchStamped
+from rcl_interfaces.msg import SetParametersResult
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64, String
 from tf2_msgs.msg import TFMessage
@@ -41,23 +46,24 @@ from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 from treadgait_msgs.msg import GaitSolution
 from treadgait_msgs.srv import SolveGait
 
-from treadgait_ros.errors import InputError
-from treadgait_ros.models import ModelEdits, load_model
-from treadgait_ros.nodes import (BELT_SPEED_TOPIC, DESCRIPTION_TOPIC, DIAGNOSTICS_TOPIC,
-                                 GRF_TOPICS, JOINT_STATES_TOPIC, SOLUTION_TOPIC, SOLVE_SERVICE,
-                                 TF_STATIC_TOPIC, TF_TOPIC, TRAJECTORY_TOPIC, declare)
-from treadgait_ros.nodes.lifecycle import SHUTDOWN, close, create
-from treadgait_ros.planning import (GaitPlayback, SolutionCache, SolveWorker, model_id, plan_from_entry,
-                                    solution_fields, speed_key)
-from treadgait_ros.problems.gait_prediction import GaitPredictor
+from treadgait_ros.collocation.transcription import max_intervals
+from treadgait_ros.errors import InputError, TreadgaitError
+from treadgait_ros.models import ModelEdits
+from treadgait_ros.models.naming import speed_path, value_path
+from treadgait_ros.graph import (BELT_SPEED_TOPIC, DESCRIPTION_TOPIC, DIAGNOSTICS_TOPIC, GRF_TOPICS,
+                                 JOINT_STATES_TOPIC, SOLUTION_TOPIC, SOLVE_SERVICE, TF_STATIC_TOPIC, TF_TOPIC,
+                                 TRAJECTORY_TOPIC)
+from treadgait_ros.nodes import declare
+from treadgait_ros.nodes.lifecycle import close, create, quiet_shutdown
+from treadgait_ros.nodes.qos import LATCHED, STREAM
+from treadgait_ros.planning import GaitPlayback, GaitService, SolveWorker, speed_key
 from treadgait_ros.problems.gait_settings import load_gait_settings
-from treadgait_ros.problems.naming import speed_path, value_path
 from treadgait_ros.settings import DATA_DIR, load_parameters
 from treadgait_ros.visualization import belt_transform, body_transforms, model_to_urdf, tree_transforms
 from treadgait_ros.visualization.urdf import BELT_JOINT, ROOT
 
-LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 LOG_EVERY = 25   # solver iterations between progress log lines
+RUNTIME = ("intervals", "tolerance", "speed_limits")   # parameters a running planner applies
 
 
 def _seconds(value: float) -> Duration:
@@ -80,30 +86,28 @@ class PlannerNode(Node):
         gait_config = declare(self, "gait_config", "", "gait settings YAML (treadgait_gait); empty: config/gait.yaml")
         model_file = declare(self, "model_file", "", ".osim model (path or under treadgait_ros/data); empty: gait.yaml's")
         edits_file = declare(self, "model_edits", "", "model edits YAML (models.ModelEdits); empty: none")
-        intervals = declare(self, "intervals", 0, "mesh intervals of a half cycle; 0: gait.yaml's")
-        tolerance = declare(self, "tolerance", 0.0, "IPOPT tolerance; 0: gait.yaml's")
-        min_speed = declare(self, "min_speed", 0.5, "m/s, slower commands are rejected")
-        max_speed = declare(self, "max_speed", 2.0, "m/s, faster commands are rejected")
+        gait = load_gait_settings(load_parameters(gait_config, "treadgait_gait") if gait_config else None)
+        intervals = declare(self, "intervals", gait.intervals, "mesh intervals of a half cycle (run time: next solve)",
+                            low=1, high=max_intervals(), dynamic=True)
+        tolerance = declare(self, "tolerance", gait.tolerance, "IPOPT tolerance (run time: next solve)",
+                            low=1e-12, high=1.0, dynamic=True)
+        limits = declare(self, "speed_limits", list(gait.speed_limits),
+                         "[lower, upper] m/s of admissible commands (run time: at once)", dynamic=True)
         cache_folder = declare(self, "cache_folder", "~/.cache/treadgait_ros/planner", "folder of cached solutions")
-        self.settle = declare(self, "settle_time", 0.5, "s a new uncached command must hold before its solve starts")
-        playback_rate = declare(self, "playback_rate", 50.0, "Hz of /joint_states, /tf and /grf/* playback")
-        status_rate = declare(self, "status_rate", 2.0, "Hz of /diagnostics")
-        self.service_timeout = declare(self, "service_timeout", 600.0, "s a /gait/solve call waits for its solve")
+        self.settle = declare(self, "settle_time", 0.5, "s a new uncached command must hold before its solve starts",
+                              low=0.0, high=3600.0, dynamic=True)
+        playback_rate = declare(self, "playback_rate", 50.0, "Hz of joint_states, tf and grf/* playback",
+                                low=0.1, high=1000.0)
+        status_rate = declare(self, "status_rate", 2.0, "Hz of diagnostics", low=0.1, high=100.0)
+        self.service_timeout = declare(self, "service_timeout", 600.0, "s a gait/solve call waits for its solve",
+                                       low=1.0, high=86400.0, dynamic=True)
         warmup = declare(self, "warmup_speed", 0.0, "m/s solved (or read from the cache) and played at startup; 0: none")
-        for name, value in (("playback_rate", playback_rate), ("status_rate", status_rate)):
-            if not value > 0:
-                raise InputError(f"parameter '{name}' must be > 0 Hz, got {value}")
-        if not min_speed >= 0:
-            raise InputError(f"parameter 'min_speed' must be >= 0 m/s (belt moving posteriorly), got {min_speed}")
-        params = load_parameters(gait_config, "treadgait_gait") if gait_config else None
-        self.settings = load_gait_settings(params).with_overrides(
-            intervals=intervals or None, tolerance=tolerance or None,
-            model_file=_model_file(model_file) if model_file else None, speed_limits=(min_speed, max_speed))
-        warmup = self.settings.check_speed(warmup, "parameter 'warmup_speed'") if warmup else None
+        settings = gait.with_overrides(intervals=intervals, tolerance=tolerance, speed_limits=self._limits(limits),
+                                       model_file=_model_file(model_file) if model_file else None)
         edits = ModelEdits.from_yaml(edits_file) if edits_file else None
-        self.model = load_model(self.settings.model_file, edits)
-        self.model_id = model_id(self.settings.model_file, edits)
-        self.cache = SolutionCache(cache_folder, self.settings, edits)
+        self.service = GaitService(settings, edits, cache_folder)
+        warmup = self.service.surface(warmup, what="parameter 'warmup_speed'") if warmup else None
+        self.model = self.service.model
 
         self.playback = GaitPlayback(self.model)
         self.target: float | None = None         # commanded speed [m/s] of the last valid command
@@ -112,40 +116,75 @@ class PlannerNode(Node):
         self.solved = 0
         self._waiters: dict[int, list] = {}      # speed key -> [[threading.Event, plan or message]]
         self._lock = threading.Lock()
-        self.worker = SolveWorker(GaitPredictor(self.model, self.settings), self.cache,
-                                  self._on_plan, self._on_failure, self._on_progress)
+        self.worker = SolveWorker(self.service, self._on_plan, self._on_failure, self._on_progress)
+        self.add_on_set_parameters_callback(self._on_set_parameters)
 
         self.solution_pub = self.create_publisher(GaitSolution, SOLUTION_TOPIC, LATCHED)
         self.trajectory_pub = self.create_publisher(JointTrajectory, TRAJECTORY_TOPIC, LATCHED)
-        self.joint_pub = self.create_publisher(JointState, JOINT_STATES_TOPIC, 10)
-        self.tf_pub = self.create_publisher(TFMessage, TF_TOPIC, 10)
-        self.grf_pubs = {foot: self.create_publisher(WrenchStamped, topic, 10) for foot, topic in GRF_TOPICS.items()}
-        self.diagnostics_pub = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, 10)
+        self.joint_pub = self.create_publisher(JointState, JOINT_STATES_TOPIC, STREAM)
+        self.tf_pub = self.create_publisher(TFMessage, TF_TOPIC, STREAM)
+        self.grf_pubs = {foot: self.create_publisher(WrenchStamped, topic, STREAM) for foot, topic in GRF_TOPICS.items()}
+        self.diagnostics_pub = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, STREAM)
         self.create_publisher(String, DESCRIPTION_TOPIC, LATCHED).publish(String(data=model_to_urdf(self.model)))
         self._publish_static(self.create_publisher(TFMessage, TF_STATIC_TOPIC, LATCHED))
-        self.create_subscription(Float64, BELT_SPEED_TOPIC, self._command, 10)
+        self.create_subscription(Float64, BELT_SPEED_TOPIC, self._command, STREAM)
         self.create_service(SolveGait, SOLVE_SERVICE, self._solve, callback_group=ReentrantCallbackGroup())
         self.create_timer(1.0 / playback_rate, self._play)
         self.create_timer(1.0 / status_rate, self._status)
         self.worker.start()
-        lo, hi = self.settings.speed_limits
-        self.get_logger().info(
-            f"planner for {self.model_id}: {self.settings.intervals} intervals, tolerance {self.settings.tolerance:g}, "
-            f"speeds [{lo:g}, {hi:g}] m/s, cache {self.cache.folder} ({len(self.cache.speeds())} entries)")
+        self.get_logger().info(f"planner for {self.service.model_id}: {self._describe(self.service)}, cache "
+                               f"{self.service.cache.folder} ({len(self.service.cache.speeds())} entries)")
         if warmup is not None:   # once the executor spins, like any command
             self._warmup_timer = self.create_timer(0.0, lambda: self._warm_up(warmup))
+
+    @staticmethod
+    def _limits(value) -> tuple[float, float]:
+        """speed_limits as a pair [m/s]; InputError naming the parameter otherwise."""
+        if len(value) != 2:
+            raise InputError(f"parameter 'speed_limits' must be [lower, upper] m/s, got {list(value)}")
+        return float(value[0]), float(value[1])
+
+    @staticmethod
+    def _describe(service: GaitService) -> str:
+        s = service.settings
+        lo, hi = s.speed_limits
+        return f"{s.intervals} intervals, tolerance {s.tolerance:g}, speeds [{lo:g}, {hi:g}] m/s"
+
+    def _on_set_parameters(self, parameters) -> SetParametersResult:
+        """Apply a run-time change of intervals, tolerance or speed_limits (checked as settings:
+        a refusal names the value), settle_time and service_timeout; read-only ones never get here."""
+        changes = {p.name: p.value for p in parameters if p.name in RUNTIME}
+        try:
+            overrides = {k: v for k, v in changes.items() if k != "speed_limits"}
+            if "speed_limits" in changes:
+                overrides["speed_limits"] = self._limits(changes["speed_limits"])
+            service = self.service.with_settings(**overrides) if overrides else self.service
+        except TreadgaitError as err:
+            return SetParametersResult(successful=False, reason=str(err))
+        for p in parameters:
+            if p.name == "settle_time":
+                self.settle = p.value
+            elif p.name == "service_timeout":
+                self.service_timeout = p.value
+        if service is not self.service:
+            self.service = service
+            self.worker.use(service)
+            self.get_logger().info(f"parameters changed: {self._describe(service)} from the next solve")
+        return SetParametersResult(successful=True)
 
     # commands and service -------------------------------------------------------------------
     def _command(self, msg: Float64) -> None:
         """A belt-speed command: served from the cache, else queued for the worker."""
         try:
-            speed = self.settings.check_speed(msg.data)
+            surface = self.service.surface(msg.data)
         except InputError as err:
             if repr(msg.data) != self.rejected:
                 self.rejected = repr(msg.data)
-                self.get_logger().error(f"rejected command on {BELT_SPEED_TOPIC}: {err}; keeping the current gait")
+                self.get_logger().error(f"rejected command on {self.resolve_topic_name(BELT_SPEED_TOPIC)}: {err}; "
+                                        "keeping the current gait")
             return
         self.rejected = None
+        speed = surface.speed
         if self.target is not None and speed_key(speed) == speed_key(self.target):
             return
         self.target = speed
@@ -153,39 +192,38 @@ class PlannerNode(Node):
         if playing is not None and speed_key(playing) == speed_key(speed):
             self.worker.cancel_command()
             return   # already playing (e.g. the warm-up gait)
-        entry = self.cache.get(speed)
-        if entry is not None:
+        plan = self.service.cached(surface)
+        if plan is not None:
             self.worker.cancel_command()
-            self._adopt(plan_from_entry(self.model, self.settings, entry))
+            self._adopt(plan)
         else:
             self.get_logger().debug(f"command {speed:.3f} m/s: not cached, solving once it holds {self.settle:g} s")
-            self.worker.request(speed, settle=self.settle)
+            self.worker.request(surface, settle=self.settle)
 
-    def _warm_up(self, speed: float) -> None:
-        """Play the gait of speed before any command: from the cache, else solved first."""
+    def _warm_up(self, surface) -> None:
+        """Play the gait of a surface before any command: from the cache, else solved first."""
         self._warmup_timer.cancel()
-        entry = self.cache.get(speed)
-        if entry is not None:
-            self._adopt(plan_from_entry(self.model, self.settings, entry))
+        plan = self.service.cached(surface)
+        if plan is not None:
+            self._adopt(plan)
         else:
-            self.get_logger().info(f"warming up: solving {speed:.3f} m/s before any command")
-            self.worker.request(speed, keep=True)
+            self.get_logger().info(f"warming up: solving {surface.speed:.3f} m/s before any command")
+            self.worker.request(surface, keep=True)
 
     def _solve(self, request, response):
         """SolveGait: the cached gait (use_cache), else a solve of its own (waits for it)."""
         try:
-            speed = self.settings.check_speed(request.belt_speed)
+            surface = self.service.surface(request.belt_speed)
         except InputError as err:
             response.success, response.message = False, str(err)
             return response
-        entry = self.cache.get(speed) if request.use_cache else None
-        if entry is not None:
-            outcome = plan_from_entry(self.model, self.settings, entry)
-        else:
+        speed = surface.speed
+        outcome = self.service.cached(surface) if request.use_cache else None
+        if outcome is None:
             waiter = [threading.Event(), None]
             with self._lock:
                 self._waiters.setdefault(speed_key(speed), []).append(waiter)
-            self.worker.request(speed, keep=True)
+            self.worker.request(surface, keep=True)
             if not waiter[0].wait(self.service_timeout):
                 response.success, response.message = False, f"no solution within {self.service_timeout:g} s"
                 return response
@@ -238,8 +276,8 @@ class PlannerNode(Node):
         self.get_logger().info(f"playing {plan.speed:.3f} m/s" + (" (from the cache)" if plan.from_cache else ""))
 
     def _solution_msg(self, plan) -> GaitSolution:
-        """GaitSolution of a plan (planning.solution_fields), stamped now in the treadmill frame."""
-        fields = solution_fields(self.model, plan, self.model_id)
+        """GaitSolution of a plan (GaitService.message_fields), stamped now in the treadmill frame."""
+        fields = self.service.message_fields(plan)
         for foot in ("grf_left", "grf_right"):
             fields[foot] = [Vector3(x=x, y=y, z=z) for x, y, z in fields[foot].tolist()]
         msg = GaitSolution(**fields)
@@ -307,8 +345,8 @@ class PlannerNode(Node):
                   "solving_speed_mps": p.speed, "stage": p.stage, "iteration": p.iteration,
                   "objective": p.objective, "infeasibility": p.infeasibility, "elapsed_s": p.elapsed_s,
                   "guess_speed_mps": p.guess_speed, "solved": self.solved,
-                  "cached_speeds": len(self.cache.speeds()), "last_error": self.last_error}
-        status = DiagnosticStatus(level=level, name="treadgait planner", message=text, hardware_id=self.model_id,
+                  "cached_speeds": len(self.service.cache.speeds()), "last_error": self.last_error}
+        status = DiagnosticStatus(level=level, name="treadgait planner", message=text, hardware_id=self.service.model_id,
                                   values=[KeyValue(key=k, value="" if v is None else str(v)) for k, v in values.items()])
         array = DiagnosticArray(status=[status])
         array.header.stamp = self.get_clock().now().to_msg()
@@ -323,9 +361,8 @@ def main(args=None) -> int:
     executor = MultiThreadedExecutor(num_threads=3)
     executor.add_node(node)
     try:
-        executor.spin()
-    except SHUTDOWN:
-        pass
+        with quiet_shutdown():
+            executor.spin()
     finally:
         signal.signal(signal.SIGINT, signal.SIG_IGN)   # a second interrupt must not cut the cleanup short
         stopped = node.worker.stop()

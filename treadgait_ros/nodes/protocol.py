@@ -1,8 +1,11 @@
 """Protocol node: publishes the belt-speed commands of a schedule and its status.
 
-Publishes std_msgs/Float64 on /treadmill/belt_speed_cmd [m/s, + = belt moving posteriorly] at
-`publish_rate` while running or paused, treadgait_msgs/ProtocolStatus always, and serves
-std_srvs/Trigger /treadmill/protocol/{start,pause,resume,stop}.
+Publishes std_msgs/Float64 on treadmill/belt_speed_cmd [m/s, + = belt moving posteriorly] at
+`publish_rate` while running or paused, treadgait_msgs/ProtocolStatus on treadmill/protocol_status
+always, and serves std_srvs/Trigger treadmill/protocol/{start,pause,resume,stop} (names relative
+to the node's namespace). A schedule with a stage outside the planner's speed limits (config/
+gait.yaml `speed_limits`, the same settings the planner reads) is refused at load time, naming
+the stage. Parameters are read at startup (read-only).
 """
 from __future__ import annotations
 
@@ -15,11 +18,14 @@ from std_srvs.srv import Trigger
 from treadgait_msgs.msg import ProtocolStatus
 
 from treadgait_ros.errors import InputError
-from treadgait_ros.nodes import (BELT_SPEED_TOPIC, PROTOCOL_SERVICE_PREFIX, PROTOCOL_STATUS_TOPIC, declare,
-                                 resolve_config_file)
+from treadgait_ros.graph import BELT_SPEED_TOPIC, PROTOCOL_SERVICE_PREFIX, PROTOCOL_STATUS_TOPIC
+from treadgait_ros.nodes import declare, resolve_config_file
 from treadgait_ros.nodes.lifecycle import close, create, flush, spin_while
+from treadgait_ros.nodes.qos import STREAM
+from treadgait_ros.problems.gait_settings import load_gait_settings
 from treadgait_ros.protocols.clock import ProtocolClock, State
 from treadgait_ros.protocols.schedule import load_schedule
+from treadgait_ros.settings import load_parameters
 
 
 class ProtocolNode(Node):
@@ -29,20 +35,26 @@ class ProtocolNode(Node):
         super().__init__("protocol")
         schedule_file = declare(self, "schedule_file", "speeds_0.7_1.2_1.8.yaml",
                                         "schedule YAML: a path, or a file name under config/schedules")
-        rate = declare(self, "publish_rate", 20.0, "Hz, rate of belt-speed commands and status")
-        max_speed = declare(self, "max_speed", 3.0, "m/s, stages faster than this are rejected")
+        rate = declare(self, "publish_rate", 20.0, "Hz, rate of belt-speed commands and status", low=0.1, high=1000.0)
+        gait_config = declare(self, "gait_config", "", "gait settings YAML whose speed_limits the stages must meet "
+                              "(the planner's); empty: config/gait.yaml")
+        gait = load_gait_settings(load_parameters(gait_config, "treadgait_gait") if gait_config else None)
+        limits = declare(self, "speed_limits", list(gait.speed_limits),
+                         "[lower, upper] m/s every stage must meet; default: the gait settings' (the planner's)")
+        if len(limits) != 2:
+            raise InputError(f"parameter 'speed_limits' must be [lower, upper] m/s, got {list(limits)}")
+        limited = gait.with_overrides(speed_limits=(float(limits[0]), float(limits[1])))
         self.autostart = declare(self, "autostart", True, "start the schedule by itself, else wait for start")
-        self.start_delay = declare(self, "start_delay", 0.0, "s after launch before autostart (discovery)")
+        self.start_delay = declare(self, "start_delay", 0.0, "s after launch before autostart (discovery)",
+                                   low=0.0, high=3600.0)
         self.exit_on_finish = declare(self, "exit_on_finish", False, "exit once the schedule has finished")
-        if not rate > 0:
-            raise InputError(f"parameter 'publish_rate' must be > 0 Hz, got {rate}")
         path = resolve_config_file(schedule_file, "schedules", "schedule_file")
-        self.schedule = load_schedule(path, max_speed=max_speed)
+        self.schedule = load_schedule(path, limited.check_speed)
         self.clock = ProtocolClock(self.schedule)
         self.finished = False
 
-        self.speed_pub = self.create_publisher(Float64, BELT_SPEED_TOPIC, 10)
-        self.status_pub = self.create_publisher(ProtocolStatus, PROTOCOL_STATUS_TOPIC, 10)
+        self.speed_pub = self.create_publisher(Float64, BELT_SPEED_TOPIC, STREAM)
+        self.status_pub = self.create_publisher(ProtocolStatus, PROTOCOL_STATUS_TOPIC, STREAM)
         for action in ("start", "pause", "resume", "stop"):
             self.create_service(Trigger, PROTOCOL_SERVICE_PREFIX + action, self._handler(action))
         self.launched = time.monotonic()

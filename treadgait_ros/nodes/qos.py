@@ -1,4 +1,5 @@
-"""QoS between the graph and bags: offered profiles as rosbag2 stores them, and profiles to match."""
+"""The QoS profiles of the nodes, by name, and QoS between the graph and bags (offered profiles as
+rosbag2 stores them, and profiles to match)."""
 from __future__ import annotations
 
 import yaml
@@ -7,6 +8,11 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from treadgait_ros.recording.qos import qos_dict
 
 DEPTH = 100  # messages a recorder or replay subscription/publisher may queue
+
+# the last message stays for late joiners: solutions, trajectories, robot description, tf_static
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# commands, status and playback streams: reliable, volatile, a short queue
+STREAM = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
 
 
 def offered_profiles(endpoints) -> list[dict]:

@@ -17,7 +17,8 @@ import rclpy
 from rclpy.node import Node
 
 from treadgait_ros.errors import InputError
-from treadgait_ros.nodes import BELT_SPEED_TOPIC, PROTOCOL_STATUS_TOPIC, declare, message_class
+from treadgait_ros.graph import BELT_SPEED_TOPIC, PROTOCOL_STATUS_TOPIC
+from treadgait_ros.nodes import declare, message_class
 from treadgait_ros.nodes.lifecycle import close, create, spin_while
 from treadgait_ros.nodes.qos import matching_qos, offered_profiles
 from treadgait_ros.recording.writer import BagFullError, BagWriter
@@ -29,7 +30,11 @@ class RecorderNode(Node):
     def __init__(self):
         super().__init__("recorder")
         topics = declare(self, "topics", [BELT_SPEED_TOPIC, PROTOCOL_STATUS_TOPIC], "topics to record")
-        self.wanted = ["/" + t.lstrip("/") for t in topics]   # graph names are absolute
+        # relative names resolve in the recorder's namespace (the suite's), absolute ones as given
+        try:
+            self.wanted = [self.resolve_topic_name(t) for t in topics]
+        except Exception as err:  # rclpy's name validation: InvalidTopicNameException and kin
+            raise InputError(f"parameter 'topics': {err}") from None
         output = declare(self, "output", "", "bag folder to create; empty: bags/treadgait_<UTC time>")
         timeout = declare(self, "topic_timeout", 5.0, "s, warn about a topic not seen by then")
         discovery = declare(self, "discovery_period", 0.5, "s, how often the graph is searched")

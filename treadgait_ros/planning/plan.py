@@ -8,8 +8,8 @@ import numpy as np
 from treadgait_ros.collocation import Solution
 from treadgait_ros.planning.cache import CacheEntry
 from treadgait_ros.problems.gait_prediction import GaitResult, measure
-from treadgait_ros.problems.gait_problem import Surface
-from treadgait_ros.problems.naming import activation_path, speed_path, value_path
+from treadgait_ros.problems.surface import Surface
+from treadgait_ros.models.naming import activation_path, speed_path, value_path
 from treadgait_ros.visualization.frames import vector_to_ros
 
 
@@ -37,9 +37,10 @@ def plan_from_result(result: GaitResult) -> GaitPlan:
     return GaitPlan(result.surface.speed, result.half, result.stride, result.outputs, result.measures, False)
 
 
-def plan_from_entry(model, settings, entry: CacheEntry) -> GaitPlan:
-    """The plan of a cache entry: stride and outputs recomputed (a few ms), the solve's measures kept."""
-    stride, outputs, _ = measure(model, settings, entry.half, Surface("treadmill", entry.speed))
+def plan_from_entry(model, settings, entry: CacheEntry, surface: Surface) -> GaitPlan:
+    """The plan of a cache entry on its treadmill surface: stride and outputs recomputed (a few
+    ms), the solve's measures kept."""
+    stride, outputs, _ = measure(model, settings, entry.half, surface)
     return GaitPlan(entry.speed, entry.half, stride, outputs, entry.measures, True)
 
 

@@ -16,7 +16,7 @@ import numpy as np
 
 from treadgait_ros.planning.plan import GaitPlan
 from treadgait_ros.problems.gait_structure import gait_structure
-from treadgait_ros.problems.naming import speed_path
+from treadgait_ros.models.naming import speed_path
 from treadgait_ros.visualization import configurations, rest_configuration, wrench_to_ros
 
 FEET = {"left": "l", "right": "r"}

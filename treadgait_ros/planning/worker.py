@@ -1,4 +1,5 @@
-"""The planner's solver thread: owns the GaitPredictor, solves one belt speed at a time.
+"""The planner's solver thread: solves one checked treadmill surface at a time through a
+GaitService (planning.gait_service), the one it was last given by use().
 
 Requests coalesce: a new command replaces the pending one (only the latest command is solved
 next), and it waits `settle` s without a newer command before it starts (a ramp of commands is
@@ -13,10 +14,8 @@ import time
 from dataclasses import dataclass, replace
 
 from treadgait_ros.errors import TreadgaitError
-from treadgait_ros.planning.cache import SolutionCache
-from treadgait_ros.planning.plan import GaitPlan, plan_from_result
-from treadgait_ros.problems.gait_prediction import GaitPredictor
-from treadgait_ros.problems.gait_problem import Surface
+from treadgait_ros.planning.plan import GaitPlan
+from treadgait_ros.problems.surface import Surface
 
 
 @dataclass(frozen=True)
@@ -39,14 +38,14 @@ class Progress:
 class SolveWorker:
     """Thread that solves requested belt speeds; call start(), request(), stop()."""
 
-    def __init__(self, predictor: GaitPredictor, cache: SolutionCache, on_plan, on_failure,
-                 on_progress=None):
-        """on_plan(GaitPlan), on_failure(speed [m/s], message), on_progress(Progress)."""
-        self.predictor, self.cache = predictor, cache
+    def __init__(self, service, on_plan, on_failure, on_progress=None):
+        """service: a GaitService (predict, plan, cache); on_plan(GaitPlan), on_failure(speed
+        [m/s], message), on_progress(Progress)."""
+        self.service = service
         self.on_plan, self.on_failure, self.on_progress = on_plan, on_failure, on_progress
         self._lock = threading.Condition()
-        self._command: tuple[float, float] | None = None   # (speed, due monotonic time)
-        self._kept: list[float] = []
+        self._command: tuple[Surface, float] | None = None   # (surface, due monotonic time)
+        self._kept: list[Surface] = []
         self._stopping = False
         self._progress = Progress()
         self._started = 0.0
@@ -62,14 +61,19 @@ class SolveWorker:
         with self._lock:
             return self._progress
 
-    def request(self, speed: float, *, settle: float = 0.0, keep: bool = False) -> None:
-        """Solve `speed` [m/s]: as the latest command (replacing a pending one, after `settle` s)
-        or, with keep, as a request that is never replaced."""
+    def use(self, service) -> None:
+        """Solve with this GaitService from the next solve on (a running solve ends as it began)."""
+        with self._lock:
+            self.service = service
+
+    def request(self, surface: Surface, *, settle: float = 0.0, keep: bool = False) -> None:
+        """Solve a checked surface: as the latest command (replacing a pending one, after
+        `settle` s) or, with keep, as a request that is never replaced."""
         with self._lock:
             if keep:
-                self._kept.append(float(speed))
+                self._kept.append(surface)
             else:
-                self._command = (float(speed), time.monotonic() + settle)
+                self._command = (surface, time.monotonic() + settle)
             self._lock.notify_all()
 
     def cancel_command(self) -> None:
@@ -87,19 +91,19 @@ class SolveWorker:
             self._thread.join(timeout)
         return not self._thread.is_alive()
 
-    def _next(self) -> float | None:
-        """Wait for the next speed to solve (None: stopping)."""
+    def _next(self) -> Surface | None:
+        """Wait for the next surface to solve (None: stopping)."""
         with self._lock:
             while not self._stopping:
                 if self._kept:
                     return self._kept.pop(0)
                 if self._command is not None:
-                    speed, due = self._command
+                    surface, due = self._command
                     wait = due - time.monotonic()
                     if wait <= 0:
                         self._command = None
-                        return speed
-                    self._set(Progress("waiting", speed))
+                        return surface
+                    self._set(Progress("waiting", surface.speed))
                     self._lock.wait(wait)
                 else:
                     self._set(Progress())
@@ -114,9 +118,12 @@ class SolveWorker:
             self.on_progress(progress)
 
     def _run(self) -> None:
-        while (speed := self._next()) is not None:
+        while (surface := self._next()) is not None:
+            speed = surface.speed
+            with self._lock:
+                service = self.service
             try:
-                plan, error = self._solve(speed), None
+                plan, error = self._solve(service, surface), None
             except TreadgaitError as err:
                 plan, error = None, str(err)
             except Exception as err:  # noqa: BLE001 - a solver fault must not end the planner
@@ -130,7 +137,7 @@ class SolveWorker:
                 return
             if plan.converged:
                 try:
-                    self.cache.put(speed, plan.half, plan.measures)
+                    service.cache.put(speed, plan.half, plan.measures)
                     unsaved = None
                 except OSError as err:   # e.g. a full disk: the gait still plays
                     unsaved = f"solved, but not cached: {err}"
@@ -141,10 +148,11 @@ class SolveWorker:
                 self.on_failure(speed, f"solver did not converge ({plan.measures['status']}, "
                                        f"{plan.measures['iterations']} iterations); not cached")
 
-    def _solve(self, speed: float) -> GaitPlan | None:
-        """One prediction at speed, warm-started from the nearest cached solution (none: cold,
-        by the strategy's starts); None if stopped meanwhile."""
-        guess = self.cache.nearest(speed)
+    def _solve(self, service, surface: Surface) -> GaitPlan | None:
+        """One prediction, warm-started from the nearest cached solution (none: cold, by the
+        strategy's starts); None if stopped meanwhile."""
+        speed = surface.speed
+        guess = service.cache.nearest(speed)
         guess_speed = guess.speed if guess is not None else None
         with self._lock:
             self._started = time.monotonic()
@@ -159,6 +167,5 @@ class SolveWorker:
                 return self._stopping
 
         # the predictor's strategy, cold or warm; a stop ends each remaining IPOPT run at once
-        result = self.predictor.predict(Surface("treadmill", speed),
-                                        guess.half if guess is not None else None, report)
-        return None if self._stopping else plan_from_result(result)
+        result = service.predict(surface, guess.half if guess is not None else None, report)
+        return None if self._stopping else service.plan(result)

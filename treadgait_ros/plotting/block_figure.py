@@ -10,7 +10,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from treadgait_ros.problems.naming import value_path  # noqa: E402
+from treadgait_ros.models.naming import value_path  # noqa: E402
 
 _LABELS = {"block_tx": ("tx", "m", 1.0), "block_ty": ("ty", "m", 1.0),
            "block_rz": ("rz", "deg", float(np.rad2deg(1.0)))}

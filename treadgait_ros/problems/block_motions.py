@@ -28,7 +28,7 @@ from treadgait_ros.collocation import (
 )
 from treadgait_ros.errors import InputError
 from treadgait_ros.metrics.block import block_measures
-from treadgait_ros.problems.naming import control_path, speed_path, value_path
+from treadgait_ros.models.naming import control_path, speed_path, value_path
 from treadgait_ros.settings import DATA_DIR, default_parameters
 
 MOTIONS = ("fall", "rotate", "translate")

@@ -10,7 +10,7 @@ import numpy as np
 from treadgait_ros.collocation import Solution
 from treadgait_ros.io.sto import StoTable
 from treadgait_ros.problems.gait_structure import GaitStructure
-from treadgait_ros.problems.naming import activation_path, control_path, speed_path, value_path
+from treadgait_ros.models.naming import activation_path, control_path, coordinate_kinds, speed_path, value_path
 
 
 def reference_guess(model, reference: StoTable, structure: GaitStructure, *, treadmill: bool,
@@ -19,7 +19,7 @@ def reference_guess(model, reference: StoTable, structure: GaitStructure, *, tre
     activations and excitations, no lumbar torque; forward translation zeroed on a treadmill."""
     time = reference.time - reference.time[0]
     states, controls = {}, {}
-    kinds = {c.name: c.kind for c in model.spec.coordinates}
+    kinds = coordinate_kinds(model)
     for name in model.coordinate_names:
         values = np.asarray(reference.columns[value_path(model, name)], dtype=float)
         if reference.in_degrees and kinds[name] == "rotational":
@@ -45,7 +45,7 @@ def perturbed(guess: Solution, model, structure: GaitStructure, rng: np.random.G
     out.multipliers = {}
     t = guess.time - guess.time[0]
     w = 2.0 * np.pi / guess.duration
-    kinds = {c.name: c.kind for c in model.spec.coordinates}
+    kinds = coordinate_kinds(model)
     for name in model.coordinate_names:
         if kinds[name] != "rotational" or name == structure.forward_coordinate:
             continue

@@ -1,7 +1,7 @@
 """Predict gait at one speed on one surface: tracking (when there is no guess), the
 prediction by the solve strategy (gait_strategy), the full stride, and its measures.
 
-    result = predict_gait(model, settings, Surface("treadmill", 1.2))
+    result = GaitPredictor(model, settings).predict(Surface(SurfaceKind.TREADMILL, 1.2))
     result.stride["/jointset/hip_r/hip_flexion_r/value"], result.measures["step_time_s"]
 
 A guess solved on another surface or speed is moved into this problem's frame first
@@ -19,11 +19,12 @@ from treadgait_ros.errors import TreadgaitError
 from treadgait_ros.metrics.gait import GAIT_MEASURES, StrideData, gait_measures
 from treadgait_ros.metrics.gait_cycle import ANGLES, curve_rmse
 from treadgait_ros.problems.gait_cycle import change_frame, full_stride, perturbed, reference_guess
-from treadgait_ros.problems.gait_problem import Surface, predictive_problem, tracking_problem
+from treadgait_ros.problems.gait_problem import predictive_problem, tracking_problem
+from treadgait_ros.problems.surface import ProblemKind, Surface, SurfaceKind
 from treadgait_ros.problems.gait_settings import GaitSettings
 from treadgait_ros.problems.gait_strategy import choose, converged, descend, origin
 from treadgait_ros.problems.gait_structure import SIDES, GaitStructure, gait_structure
-from treadgait_ros.problems.naming import speed_path, value_path
+from treadgait_ros.models.naming import speed_path, value_path
 
 JOINT_ANGLES = ("hip_flexion", "knee_angle", "ankle_angle")
 
@@ -144,9 +145,9 @@ def measure(model, settings: GaitSettings, half: Solution, surface: Surface) -> 
     measures.update({
         "converged": bool(half.success), "status": half.status, "iterations": int(half.iterations),
         "solve_time_s": float(half.solve_time_s), "objective": float(half.objective),
-        "belt_speed_mps": surface.speed if surface.kind == "treadmill" else 0.0,
+        "belt_speed_mps": surface.speed if surface.kind == SurfaceKind.TREADMILL else 0.0,
         "walking_speed_mps": surface.speed, "surface": surface.kind,
-        "mesh_intervals": int(half.meta.get("intervals", settings.intervals)),
+        "intervals": int(half.meta.get("intervals", settings.intervals)),
     })
     return stride, outputs, measures
 
@@ -170,26 +171,26 @@ class GaitPredictor:
             self._reference = read_sto(self.settings.reference_file)
         return self._reference
 
-    def problem(self, kind: str, surface_kind: str):
-        """The built 'tracking' or 'predictive' problem for 'treadmill' or 'overground'."""
-        key = (kind, surface_kind)
+    def problem(self, kind: ProblemKind, surface_kind: SurfaceKind):
+        """The built problem of a kind for a kind of surface."""
+        key = (ProblemKind(kind), SurfaceKind.parse(surface_kind))
         if key not in self._problems:
             self._problems[key] = (
                 tracking_problem(self.model, self.settings, surface_kind, self.reference)
-                if kind == "tracking" else predictive_problem(self.model, self.settings, surface_kind))
+                if key[0] == ProblemKind.TRACKING else predictive_problem(self.model, self.settings, surface_kind))
         return self._problems[key]
 
     def build_time_s(self) -> float:
         """s spent so far building this predictor's problems, their derivatives and solvers."""
-        return sum(p.transcription.build_time_s for p in self._problems.values())
+        return sum(p.build_time_s for p in self._problems.values())
 
     def track(self, surface: Surface, progress=None) -> Solution:
         """The tracking solution, solved in the frame of settings.solve_frame at surface.speed
         and moved onto `surface`."""
         frame = Surface(self.settings.solve_frame, surface.speed)
         start = reference_guess(self.model, self.reference, self.structure,
-                                treadmill=frame.kind == "treadmill")
-        tracking = self.problem("tracking", frame.kind).solve(frame, start, self.options, progress)
+                                treadmill=frame.kind == SurfaceKind.TREADMILL)
+        tracking = self.problem(ProblemKind.TRACKING, frame.kind).solve(frame, start, self.options, progress)
         return tracking if frame.kind == surface.kind else \
             to_surface(tracking, self.model, self.structure, surface)
 
@@ -200,9 +201,8 @@ class GaitPredictor:
         settings.solve_frame; the chosen optimum is then moved into the requested frame and
         polished there with the exact Hessian (a change of frame keeps an optimum optimal, so
         this takes 0 iterations when it is one), so treadmill and overground reach one optimum.
-        progress(stage, IterationInfo); the measures carry every start's outcome."""
-        self.settings.check_speed(surface.speed, "walking speed" if surface.kind == "overground"
-                                  else "belt speed")
+        progress(stage, IterationInfo); the measures carry every start's outcome. The speed is
+        taken as it is: requests are checked against the limits once, by planning.GaitService."""
 
         def report(stage):
             return (lambda info: progress(stage, info)) if progress else None
@@ -219,7 +219,7 @@ class GaitPredictor:
             # moves it into the frame of the solve
             origins["reference"] = reference_guess(self.model, self.reference, self.structure,
                                                    treadmill=False)
-        problem = self.problem("predictive", frame.kind)
+        problem = self.problem(ProblemKind.PREDICTIVE, frame.kind)
         outcomes, drawn = [], 0
         for name in starts:
             begin, seed = origins.get(origin(name)), None
@@ -238,7 +238,7 @@ class GaitPredictor:
             moved = to_surface(half, self.model, self.structure, surface)
             if not half.success:
                 moved.multipliers = {}
-            half = chosen.run_phase(f"{surface.kind} frame", self.problem("predictive", surface.kind),
+            half = chosen.run_phase(f"{surface.kind} frame", self.problem(ProblemKind.PREDICTIVE, surface.kind),
                                     surface, moved, self.options, report)
         stride, outputs, measures = measure(self.model, self.settings, half, surface)
         result = GaitResult(surface, half, stride, outputs, measures,
@@ -271,9 +271,3 @@ class GaitPredictor:
                 "starts_tried": len(outcomes), "starts_converged": len(done),
                 "objective_range": [min(objectives), max(objectives)] if objectives else None,
                 "max_joint_rmse_to_chosen_deg": float(rmse)}
-
-
-def predict_gait(model, settings: GaitSettings, surface: Surface, guess: Solution | None = None,
-                 progress=None) -> GaitResult:
-    """One prediction with a fresh GaitPredictor (see there)."""
-    return GaitPredictor(model, settings).predict(surface, guess, progress)

@@ -17,47 +17,18 @@ the NLP, so one built problem (and its compiled solver) serves every speed.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
 
-from treadgait_ros.collocation import (
-    Method,
-    OptimalControlProblem,
-    Solution,
-    SolverOptions,
-    Transcription,
-    solve_transcription,
-)
+from treadgait_ros.collocation import Method, NlpSolver, OptimalControlProblem, Solution, SolverOptions, Transcription
 from treadgait_ros.errors import InputError
 from treadgait_ros.io.sto import StoTable
 from treadgait_ros.problems.gait_settings import GaitSettings
 from treadgait_ros.problems.gait_structure import GaitStructure, gait_structure
-from treadgait_ros.problems.naming import activation_path, control_path, speed_path, value_path
-
-
-@dataclass(frozen=True)
-class Surface:
-    """What the feet walk on: 'treadmill' (belt moving posteriorly at `speed`) or
-    'overground' (fixed ground, walking forward at `speed`); speed in m/s."""
-
-    kind: str
-    speed: float
-
-    def __post_init__(self):
-        if self.kind not in ("treadmill", "overground"):
-            raise InputError(f"surface must be 'treadmill' or 'overground', got {self.kind!r}")
-
-    @property
-    def belt_velocity(self) -> float:
-        """Velocity of the surface along ground x, m/s."""
-        return -self.speed if self.kind == "treadmill" else 0.0
-
-    @property
-    def ground_speed(self) -> float:
-        """Average forward speed of the centre of mass relative to the ground, m/s."""
-        return self.speed if self.kind == "overground" else 0.0
+from treadgait_ros.problems.surface import ProblemKind, Surface, SurfaceKind
+from treadgait_ros.models.naming import activation_path, control_path, coordinate_kinds, speed_path, value_path
 
 
 SPEED = "walking_speed"  # the NLP parameter: speed relative to the surface, m/s
@@ -67,26 +38,34 @@ SPEED = "walking_speed"  # the NLP parameter: speed relative to the surface, m/s
 class GaitProblem:
     """A built gait problem for one kind of surface: declaration and transcription."""
 
-    kind: str
-    surface_kind: str
+    kind: ProblemKind
+    surface_kind: SurfaceKind
     ocp: OptimalControlProblem
     transcription: Transcription
     structure: GaitStructure
+    solver: NlpSolver = field(init=False)
+
+    def __post_init__(self):
+        self.solver = NlpSolver(self.transcription)
+
+    @property
+    def build_time_s(self) -> float:
+        """s spent building the NLP, its derivatives and the IPOPT solvers so far."""
+        return self.transcription.build_time_s + self.solver.build_time_s
 
     def solve(self, surface: Surface, guess: Solution | None, options: SolverOptions,
               progress=None) -> Solution:
         """Solve at surface.speed from a guess; the solution's meta records kind and surface."""
         if surface.kind != self.surface_kind:
             raise InputError(f"this {self.kind} problem is for {self.surface_kind}, not {surface.kind}")
-        self.transcription.fix_parameter(SPEED, surface.speed)
-        sol = solve_transcription(self.transcription, guess, options, progress)
+        sol = self.solver.solve(guess, options, progress, {SPEED: surface.speed})
         sol.meta.update({"kind": self.kind, "surface": surface.kind, "speed_mps": surface.speed,
                          "belt_velocity_mps": surface.belt_velocity})
         return sol
 
 
 def _coordinate_bounds(model, settings: GaitSettings) -> list[tuple[float, float]]:
-    kinds = {c.name: c.kind for c in model.spec.coordinates}
+    kinds = coordinate_kinds(model)
     out = []
     for name in model.coordinate_names:
         if name in settings.bounds:
@@ -99,13 +78,13 @@ def _coordinate_bounds(model, settings: GaitSettings) -> list[tuple[float, float
     return out
 
 
-def _build(model, settings: GaitSettings, surface_kind: str, kind: str) -> tuple:
+def _build(model, settings: GaitSettings, surface_kind: SurfaceKind, kind: ProblemKind) -> tuple:
     structure = gait_structure(model)
-    Surface(surface_kind, 0.0)  # checks the kind
+    surface_kind = SurfaceKind.parse(surface_kind)
     ocp = OptimalControlProblem(f"gait {kind} {surface_kind}")
-    lo, hi = settings.speed_limits
-    speed = ocp.add_parameters([SPEED], lo, hi, guess=0.5 * (lo + hi))
-    belt_velocity = -speed if surface_kind == "treadmill" else ca.SX(0.0)
+    # held at the request's speed in each solve (checked against the limits there, once)
+    speed = ocp.add_parameters([SPEED], 0.0, np.inf, guess=1.0)
+    belt_velocity = -speed if surface_kind == SurfaceKind.TREADMILL else ca.SX(0.0)
     names = model.coordinate_names
     bounds = _coordinate_bounds(model, settings)
     forward = structure.forward_coordinate
@@ -122,7 +101,7 @@ def _build(model, settings: GaitSettings, surface_kind: str, kind: str) -> tuple
                          scale=10.0, guess=0.0)
     ocp.set_der(q, qd)
     ocp.set_der(a, model.activation_rate(e, a))
-    kinds = {c.name: c.kind for c in model.spec.coordinates}
+    kinds = coordinate_kinds(model)
     scale = ca.DM([settings.rotational_residual_scale if kinds[n] == "rotational"
                    else settings.translational_residual_scale for n in names])
     residual = model.dynamics_residual(q, qd, ocp.der(qd), a, u, belt_velocity)
@@ -150,13 +129,13 @@ def _periodicity(model, ocp: OptimalControlProblem, s: GaitStructure) -> None:
 
 def _problem(settings, surface_kind, kind, ocp, structure) -> GaitProblem:
     method = Method(settings.scheme, settings.intervals)
-    return GaitProblem(kind, surface_kind, ocp, Transcription(ocp, method), structure)
+    return GaitProblem(ProblemKind(kind), SurfaceKind.parse(surface_kind), ocp, Transcription(ocp, method), structure)
 
 
 def tracking_problem(model, settings: GaitSettings, surface_kind: str, reference: StoTable) -> GaitProblem:
     """Track reference coordinates (forward translation zeroed on a treadmill) over the
     reference's duration, plus squared activations and lumbar control."""
-    ocp, structure, (q, qd, a, e, u, _) = _build(model, settings, surface_kind, "tracking")
+    ocp, structure, (q, qd, a, e, u, _) = _build(model, settings, surface_kind, ProblemKind.TRACKING)
     duration = float(reference.time[-1] - reference.time[0])
     ocp.set_final_time(duration)
     time = reference.time - reference.time[0]
@@ -166,10 +145,10 @@ def tracking_problem(model, settings: GaitSettings, surface_kind: str, reference
         if label not in reference.columns:
             raise InputError(f"reference file lacks column {label!r}")
         values = np.asarray(reference.columns[label], dtype=float)
-        if reference.in_degrees and {c.name: c.kind for c in model.spec.coordinates}[name] == "rotational":
+        if reference.in_degrees and coordinate_kinds(model)[name] == "rotational":
             values = np.deg2rad(values)
         if name == structure.forward_coordinate:
-            if surface_kind == "treadmill":
+            if surface_kind == SurfaceKind.TREADMILL:
                 values = np.zeros_like(values)
             else:
                 values = values - values[0]
@@ -177,18 +156,18 @@ def tracking_problem(model, settings: GaitSettings, surface_kind: str, reference
     ocp.add_integral_cost(settings.coordinate_weight * ca.sumsqr(ca.vertcat(*errors)), "tracking")
     ocp.add_integral_cost(settings.activation_weight * ca.sumsqr(a), "activations")
     ocp.add_integral_cost(settings.lumbar_weight * ca.sumsqr(u), "lumbar")
-    return _problem(settings, surface_kind, "tracking", ocp, structure)
+    return _problem(settings, surface_kind, ProblemKind.TRACKING, ocp, structure)
 
 
 def predictive_problem(model, settings: GaitSettings, surface_kind: str) -> GaitProblem:
     """Least integral of sum |controls|^p per distance walked on the surface, at the
     surface's speed; free half-cycle duration."""
-    ocp, structure, (q, qd, a, e, u, speed) = _build(model, settings, surface_kind, "predictive")
+    ocp, structure, (q, qd, a, e, u, speed) = _build(model, settings, surface_kind, ProblemKind.PREDICTIVE)
     lo, hi = settings.step_time_bounds
     ocp.set_final_time(lower=lo, upper=hi, guess=0.5 * (lo + hi))
     com_x = model.com_position(q)[0]
     travel = ocp.at_tf(com_x) - ocp.at_t0(com_x)
-    ground_speed = speed if surface_kind == "overground" else 0.0
+    ground_speed = speed if surface_kind == SurfaceKind.OVERGROUND else 0.0
     ocp.add_boundary_constraint(travel - ground_speed * ocp.tf, 0.0, 0.0, "average speed")
     # Distance walked relative to the surface: travel - belt_velocity * tf, which equals
     # speed * tf wherever the average-speed constraint holds; the latter stays positive at
@@ -197,4 +176,4 @@ def predictive_problem(model, settings: GaitSettings, surface_kind: str) -> Gait
     p = settings.effort_exponent
     effort = ocp.integral(ca.sum1(ca.fabs(e) ** p) + ca.sum1(ca.fabs(u) ** p), "effort")
     ocp.add_cost(effort / distance, "effort per distance")
-    return _problem(settings, surface_kind, "predictive", ocp, structure)
+    return _problem(settings, surface_kind, ProblemKind.PREDICTIVE, ocp, structure)

@@ -9,6 +9,7 @@ import numpy as np
 from treadgait_ros.collocation import check_intervals
 from treadgait_ros.errors import InputError
 from treadgait_ros.problems.gait_strategy import COLD_ORIGINS, check_starts
+from treadgait_ros.problems.surface import SurfaceKind
 from treadgait_ros.settings import DATA_DIR, default_parameters
 
 
@@ -37,7 +38,7 @@ class GaitSettings:
     grf_threshold: float
     starts: tuple[str, ...] = ("reference_limited_memory",)
     warm_starts: tuple[str, ...] = ("guess_limited_memory",)
-    solve_frame: str = "overground"
+    solve_frame: SurfaceKind = SurfaceKind.OVERGROUND
     limited_memory_iterations: int = 150
     seed: int = 0
     polish_mu_init: float = 1e-7
@@ -70,9 +71,7 @@ class GaitSettings:
             raise InputError(f"strategy.perturbation_deg must be positive, got {self.perturbation_deg!r}")
         if not (np.isfinite(self.polish_mu_init) and 0 < self.polish_mu_init < 1):
             raise InputError(f"strategy.polish_mu_init must be in (0, 1), got {self.polish_mu_init!r}")
-        if self.solve_frame not in ("treadmill", "overground"):
-            raise InputError("strategy.solve_frame must be 'treadmill' or 'overground', "
-                             f"got {self.solve_frame!r}")
+        object.__setattr__(self, "solve_frame", SurfaceKind.parse(self.solve_frame, "strategy.solve_frame"))
         lo, hi = self.step_time_bounds
         if not (0 < lo < hi):
             raise InputError(f"step_time_bounds must satisfy 0 < lower < upper, got {self.step_time_bounds}")
@@ -125,7 +124,7 @@ def load_gait_settings(params: dict | None = None) -> GaitSettings:
             grf_threshold=float(params["grf_threshold"]),
             starts=tuple(params["strategy"]["starts"]),
             warm_starts=tuple(params["strategy"]["warm_starts"]),
-            solve_frame=str(params["strategy"]["solve_frame"]),
+            solve_frame=SurfaceKind.parse(params["strategy"]["solve_frame"], "strategy.solve_frame"),
             limited_memory_iterations=int(params["strategy"]["limited_memory_iterations"]),
             seed=int(params["strategy"]["seed"]),
             polish_mu_init=float(params["strategy"]["polish_mu_init"]),

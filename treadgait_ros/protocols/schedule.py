@@ -8,6 +8,7 @@ belt speeds, positive = belt moving posteriorly.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -16,6 +17,9 @@ import yaml
 from treadgait_ros.errors import InputError
 
 STAGE_FIELDS = ("speed", "duration", "ramp")
+# check_speed(speed [m/s], what) -> speed, or InputError naming `what`: the planner's
+# (GaitSettings.check_speed, limits from config/gait.yaml), so no stage commands what it rejects
+SpeedCheck = Callable[[float, str], float]
 SCHEDULE_FIELDS = ("name", "start_speed", "repeats", "stages")
 
 
@@ -104,7 +108,7 @@ def _unknown_fields(entry: dict, allowed: tuple[str, ...], where: str) -> None:
             raise InputError(f"{where}: unknown field '{key}' (allowed: {', '.join(allowed)})")
 
 
-def parse_stage(entry, index: int, max_speed: float) -> Stage:
+def parse_stage(entry, index: int, check_speed: SpeedCheck | None = None) -> Stage:
     """A Stage from one mapping of a schedule's `stages` list; errors name the stage index and field."""
     where = f"stage {index}"
     if not isinstance(entry, dict):
@@ -114,8 +118,8 @@ def parse_stage(entry, index: int, max_speed: float) -> Stage:
         if field not in entry:
             raise InputError(f"{where}: missing field '{field}'")
     speed = _number(entry["speed"], where, "speed", 0.0)
-    if speed > max_speed:
-        raise InputError(f"{where}: field 'speed' = {speed} m/s exceeds the limit {max_speed} m/s")
+    if check_speed is not None:
+        check_speed(speed, f"{where}: field 'speed' =")
     duration = _number(entry["duration"], where, "duration", 0.0, allow_equal=False)
     ramp = _number(entry.get("ramp", 0.0), where, "ramp", 0.0)
     if ramp > duration:
@@ -123,8 +127,9 @@ def parse_stage(entry, index: int, max_speed: float) -> Stage:
     return Stage(speed, duration, ramp)
 
 
-def schedule_from_dict(data, name: str = "schedule", max_speed: float = math.inf) -> Schedule:
-    """A validated Schedule from a mapping (the YAML document); speeds above max_speed [m/s] are errors."""
+def schedule_from_dict(data, name: str = "schedule", check_speed: SpeedCheck | None = None) -> Schedule:
+    """A validated Schedule from a mapping (the YAML document); a stage speed that check_speed
+    refuses is an error naming the stage; so is a start speed it refuses, unless 0 (at rest)."""
     if not isinstance(data, dict):
         raise InputError(f"schedule '{name}': must be a mapping with a 'stages' list, got {data!r}")
     _unknown_fields(data, SCHEDULE_FIELDS, f"schedule '{name}'")
@@ -136,15 +141,13 @@ def schedule_from_dict(data, name: str = "schedule", max_speed: float = math.inf
     if isinstance(repeats, bool) or not isinstance(repeats, int) or repeats < 1:
         raise InputError(f"schedule '{name}': field 'repeats' must be an integer >= 1, got {repeats!r}")
     start_speed = _number(data.get("start_speed", 0.0), f"schedule '{name}'", "start_speed", 0.0)
-    if start_speed > max_speed:
-        raise InputError(
-            f"schedule '{name}': field 'start_speed' = {start_speed} m/s exceeds the limit {max_speed} m/s"
-        )
-    parsed = tuple(parse_stage(entry, index, max_speed) for index, entry in enumerate(stages))
+    if check_speed is not None and start_speed > 0:
+        check_speed(start_speed, f"schedule '{name}': field 'start_speed' =")
+    parsed = tuple(parse_stage(entry, index, check_speed) for index, entry in enumerate(stages))
     return Schedule(name=name, stages=parsed, repeats=repeats, start_speed=start_speed)
 
 
-def load_schedule(path: str | Path, max_speed: float = math.inf) -> Schedule:
+def load_schedule(path: str | Path, check_speed: SpeedCheck | None = None) -> Schedule:
     """Read and validate a schedule YAML file; the name defaults to the file's stem."""
     path = Path(path)
     try:
@@ -155,4 +158,4 @@ def load_schedule(path: str | Path, max_speed: float = math.inf) -> Schedule:
         data = yaml.safe_load(text)
     except yaml.YAMLError as err:
         raise InputError(f"schedule file '{path}': not valid YAML ({err})") from err
-    return schedule_from_dict(data, name=path.stem, max_speed=max_speed)
+    return schedule_from_dict(data, name=path.stem, check_speed=check_speed)

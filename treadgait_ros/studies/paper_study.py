@@ -8,10 +8,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from treadgait_ros.metrics.gait_cycle import curve_rmse
+from treadgait_ros.planning import GaitService
 from treadgait_ros.problems.block_motions import MOTIONS, BlockStudy, solve_motion
-from treadgait_ros.problems.gait_prediction import GaitPredictor, GaitResult, measure
-from treadgait_ros.problems.gait_problem import Surface
-from treadgait_ros.problems.gait_settings import GaitSettings
+from treadgait_ros.problems.gait_prediction import GaitResult, measure
+from treadgait_ros.problems.surface import SurfaceKind
 from treadgait_ros.studies.study_settings import StudySettings
 
 
@@ -33,34 +33,35 @@ def _stage(progress, name):
     return (lambda stage, info: progress(f"{name} {stage}", info)) if progress else None
 
 
-def run_study(block_model, block_study: BlockStudy, gait_model, settings: GaitSettings,
-              study: StudySettings, progress=None) -> StudyResult:
-    """Run every stage with the gait problems of `settings` (already given the study's
-    step-time bounds); progress(stage label, IterationInfo) sees every IPOPT iteration."""
+def run_study(block_model, block_study: BlockStudy, service: GaitService, study: StudySettings,
+              progress=None) -> StudyResult:
+    """Run every stage through the gait service (its settings already given the study's
+    step-time bounds; every study speed is checked before anything is solved);
+    progress(stage label, IterationInfo) sees every IPOPT iteration."""
+    belts = {s: service.surface(s, what="study belt speed") for s in study.belt_speeds}
     middle = study.comfortable_speed
     out = StudyResult(comfortable=middle)
     for name in MOTIONS:
         out.block[name] = solve_motion(block_model, block_study.motions[name], block_study,
                                        _stage(progress, f"block {name}"))
-    predictor = GaitPredictor(gait_model, settings)
-    mid = predictor.predict(Surface("treadmill", middle), None, _stage(progress, f"treadmill {middle:g}"))
+    gait_model, settings = service.model, service.settings
+    mid = service.predict(belts[middle], None, _stage(progress, f"treadmill {middle:g}"))
     out.treadmill[middle] = mid
     for speed in sorted((s for s in study.belt_speeds if s != middle), key=lambda s: abs(s - middle)):
         neighbour = min(out.treadmill, key=lambda s: abs(s - speed))
-        out.treadmill[speed] = predictor.predict(Surface("treadmill", speed), out.treadmill[neighbour].half,
-                                                 _stage(progress, f"treadmill {speed:g}"))
+        out.treadmill[speed] = service.predict(belts[speed], out.treadmill[neighbour].half,
+                                               _stage(progress, f"treadmill {speed:g}"))
     out.treadmill = dict(sorted(out.treadmill.items()))
     tracking = mid.tracking
     if tracking is None:  # the cold start did not pass through the tracking solution
         report = _stage(progress, f"treadmill {middle:g}")
-        tracking = predictor.track(mid.surface, (lambda info: report("tracking", info)) if report else None)
+        tracking = service.predictor.track(mid.surface, (lambda info: report("tracking", info)) if report else None)
     out.tracking = GaitResult(mid.surface, tracking, *measure(gait_model, settings, tracking, mid.surface))
-    ground = Surface("overground", middle)
-    out.overground = predictor.predict(ground, None, _stage(progress, "overground"))
-    out.overground_from_treadmill = predictor.predict(ground, mid.half,
-                                                      _stage(progress, "overground from treadmill"))
-    out.treadmill_from_overground = predictor.predict(mid.surface, out.overground.half,
-                                                      _stage(progress, "treadmill from overground"))
+    ground = service.surface(middle, SurfaceKind.OVERGROUND, "study comfortable speed")
+    out.overground = service.predict(ground, None, _stage(progress, "overground"))
+    out.overground_from_treadmill = service.predict(ground, mid.half, _stage(progress, "overground from treadmill"))
+    out.treadmill_from_overground = service.predict(mid.surface, out.overground.half,
+                                                    _stage(progress, "treadmill from overground"))
     out.comparisons = compare(gait_model, out)
     return out
 

@@ -18,9 +18,8 @@ class StudySettings:
     step_time_bounds: tuple[float, float]
 
     def gait_settings(self, gait: GaitSettings) -> GaitSettings:
-        """`gait` with the study's step-time bounds; every speed checked against its limits."""
-        for speed in self.belt_speeds:
-            gait.check_speed(speed, "study belt speed")
+        """`gait` with the study's step-time bounds (its speeds are requests: checked by the
+        GaitService that runs the study)."""
         return gait.with_overrides(step_time_bounds=self.step_time_bounds)
 
 

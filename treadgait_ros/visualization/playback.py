@@ -16,7 +16,7 @@ import numpy as np
 
 from treadgait_ros.errors import InputError
 from treadgait_ros.models.spec import GROUND
-from treadgait_ros.problems.naming import value_path
+from treadgait_ros.models.naming import value_path
 from treadgait_ros.visualization.frames import rotation_to_ros, vector_to_ros
 from treadgait_ros.visualization.urdf import (
     BELT,

@@ -1,4 +1,5 @@
-"""OpenSim names of the unknowns, so solutions open in OpenSim and Moco as they are.
+"""OpenSim names of the unknowns, so solutions open in OpenSim and Moco as they are, and the
+kinds of the coordinates.
 
 Coordinate values and speeds are `/jointset/<joint>/<coordinate>/value|speed`; controls of
 actuators and muscles that the model owns directly are `/<name>`; muscle activations are
@@ -7,6 +8,11 @@ actuators and muscles that the model owns directly are `/<name>`; muscle activat
 from __future__ import annotations
 
 from treadgait_ros.errors import InputError
+
+
+def coordinate_kinds(model) -> dict[str, str]:
+    """Coordinate name -> 'rotational' (rad) or 'translational' (m)."""
+    return {c.name: c.kind for c in model.spec.coordinates}
 
 
 def coordinate_joints(model) -> dict[str, str]:

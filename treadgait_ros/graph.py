@@ -1,0 +1,24 @@
+"""The names of the graph's topics and services, pure Python (nodes, recorder config and bag readers).
+
+They are relative: a node started with `--ros-args -r __ns:=/lab1` talks on
+/lab1/gait/solution and so on, so suites in different namespaces share a domain without
+crosstalk; remap one with `-r from:=to`. In a bag, names are fully qualified (`qualified`).
+"""
+from __future__ import annotations
+
+BELT_SPEED_TOPIC = "treadmill/belt_speed_cmd"         # std_msgs/Float64, m/s, + = belt moving posteriorly
+PROTOCOL_STATUS_TOPIC = "treadmill/protocol_status"   # treadgait_msgs/ProtocolStatus
+PROTOCOL_SERVICE_PREFIX = "treadmill/protocol/"       # + start | pause | resume | stop (std_srvs/Trigger)
+SOLUTION_TOPIC = "gait/solution"                      # treadgait_msgs/GaitSolution (latched)
+TRAJECTORY_TOPIC = "gait/trajectory"                  # trajectory_msgs/JointTrajectory (latched)
+SOLVE_SERVICE = "gait/solve"                          # treadgait_msgs/SolveGait
+JOINT_STATES_TOPIC = "joint_states"                   # sensor_msgs/JointState, playback
+TF_TOPIC, TF_STATIC_TOPIC = "tf", "tf_static"         # tf2_msgs/TFMessage
+GRF_TOPICS = {"left": "grf/left", "right": "grf/right"}  # geometry_msgs/WrenchStamped
+DESCRIPTION_TOPIC = "robot_description"               # std_msgs/String, URDF (latched)
+DIAGNOSTICS_TOPIC = "diagnostics"                     # diagnostic_msgs/DiagnosticArray
+
+
+def qualified(name: str, namespace: str = "/") -> str:
+    """The fully qualified graph name of a relative name in a namespace ('/lab1', '/' for none)."""
+    return "/" + "/".join(part for part in (namespace.strip("/"), name.strip("/")) if part)

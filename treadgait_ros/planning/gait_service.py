@@ -1,0 +1,158 @@
+"""One door for a gait: settings read once (speed limits included), a request checked once,
+answered from the disk cache or by the predictor, and GaitSolution fields both ways.
+
+    service = GaitService.from_files(config=None, model_file=None, edits_file=None,
+                                     cache_folder=None, intervals=None)
+    surface = service.surface(1.2)             # InputError outside settings.speed_limits [m/s]
+    plan = service.cached(surface) or service.plan(service.predict(surface))
+    fields = service.message_fields(plan)      # treadgait_msgs/GaitSolution fields, plain values
+    gait = service.from_message(msg)           # a GaitSolution (rclpy or rosbags) -> RecordedGait
+
+The planner node, `treadgait predict`, `study` and `bag-validate` all come through here, so a
+speed is checked in one place against one set of limits (config/gait.yaml `speed_limits`).
+Speeds in m/s (treadmill: belt moving posteriorly); solutions in OpenSim ground axes, message
+GRFs in ROS axes (REP 103).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from treadgait_ros.collocation import Solution
+from treadgait_ros.errors import InputError
+from treadgait_ros.metrics.gait import gait_measures
+from treadgait_ros.models import ModelEdits, load_model
+from treadgait_ros.models.naming import activation_path, speed_path, value_path
+from treadgait_ros.planning.cache import SolutionCache, model_id
+from treadgait_ros.planning.plan import GaitPlan, plan_from_entry, plan_from_result, solution_fields
+from treadgait_ros.problems.gait_prediction import GaitPredictor, GaitResult, stride_data, stride_outputs
+from treadgait_ros.problems.gait_settings import GaitSettings, load_gait_settings
+from treadgait_ros.problems.surface import Surface, SurfaceKind
+from treadgait_ros.settings import load_parameters
+from treadgait_ros.visualization.frames import vector_to_ros
+
+FEET = {"left": "l", "right": "r"}
+
+
+@dataclass(frozen=True)
+class RecordedGait:
+    """A published GaitSolution recomputed from its stride: belt speed [m/s], stride, outputs
+    (OpenSim ground), recomputed and published measures, the largest gap between recomputed
+    and published GRFs [N], and the strategy's published fields (objective, starts)."""
+
+    speed: float
+    from_cache: bool
+    stride: Solution
+    outputs: dict
+    measures: dict
+    published: dict
+    grf_gap_n: float
+    strategy: dict
+
+
+class GaitService:
+    """Gaits of one model with one set of settings: the predictor (problems built once), the
+    disk cache (None: no cache) and the model's identity (file name, content hash, edits)."""
+
+    def __init__(self, settings: GaitSettings, edits: ModelEdits | None = None,
+                 cache_folder: str | Path | None = None, model=None, predictor: GaitPredictor | None = None):
+        """model: the loaded model of settings.model_file and edits (None: loaded here);
+        predictor: one of that model whose settings differ from these in speed_limits at most."""
+        self.settings, self.edits = settings, edits
+        self.model = model if model is not None else load_model(settings.model_file, edits)
+        self.model_id = model_id(settings.model_file, edits)
+        self.cache_folder = cache_folder
+        self.cache = SolutionCache(cache_folder, settings, edits) if cache_folder is not None else None
+        self.predictor = predictor if predictor is not None else GaitPredictor(self.model, settings)
+
+    @classmethod
+    def from_files(cls, config: str | Path | None = None, model_file: str | Path | None = None,
+                   edits_file: str | Path | None = None, cache_folder: str | Path | None = None,
+                   **overrides) -> GaitService:
+        """From a gait settings YAML (None: config/gait.yaml), a model file and an edits YAML
+        replacing its defaults, and settings overrides (None values keep the file's)."""
+        params = load_parameters(config, "treadgait_gait") if config else None
+        settings = load_gait_settings(params).with_overrides(
+            model_file=Path(model_file) if model_file else None, **overrides)
+        edits = ModelEdits.from_yaml(edits_file) if edits_file else None
+        return cls(settings, edits, cache_folder)
+
+    def with_settings(self, **overrides) -> GaitService:
+        """A service with some settings changed (checked; InputError names a bad value). The
+        model is kept unless its file changes; a changed mesh gets problems and cache of its own."""
+        settings = self.settings.with_overrides(**overrides)
+        if settings == self.settings:
+            return self
+        if settings.model_file != self.settings.model_file:
+            return GaitService(settings, self.edits, self.cache_folder)
+        same_problems = replace(settings, speed_limits=self.settings.speed_limits) == self.settings
+        return GaitService(settings, self.edits, self.cache_folder, self.model,
+                           self.predictor if same_problems else None)
+
+    # requests --------------------------------------------------------------------------------
+    def surface(self, speed, kind: SurfaceKind | str = SurfaceKind.TREADMILL, what: str | None = None) -> Surface:
+        """The surface of a request: InputError naming the speed (as `what`, by default 'belt
+        speed' or 'walking speed') unless it lies within settings.speed_limits [m/s]. The one
+        place where a requested speed is checked."""
+        kind = SurfaceKind.parse(kind)
+        what = what or ("belt speed" if kind == SurfaceKind.TREADMILL else "walking speed")
+        return Surface(kind, self.settings.check_speed(speed, what))
+
+    def predict(self, surface: Surface, guess: Solution | None = None, progress=None) -> GaitResult:
+        """The prediction on a checked surface (GaitPredictor.predict)."""
+        return self.predictor.predict(surface, guess, progress)
+
+    def plan(self, result: GaitResult) -> GaitPlan:
+        """The publishable plan of a fresh prediction."""
+        return plan_from_result(result)
+
+    def cached(self, surface: Surface) -> GaitPlan | None:
+        """The cached gait of a treadmill surface's speed, or None (no cache, no entry, overground)."""
+        if self.cache is None or surface.kind != SurfaceKind.TREADMILL:
+            return None
+        entry = self.cache.get(surface.speed)
+        return None if entry is None else plan_from_entry(self.model, self.settings, entry, surface)
+
+    # messages --------------------------------------------------------------------------------
+    def message_fields(self, plan: GaitPlan) -> dict:
+        """The fields of a treadgait_msgs/GaitSolution for plan (planning.plan.solution_fields)."""
+        return solution_fields(self.model, plan, self.model_id)
+
+    def stride_from_message(self, msg) -> Solution:
+        """The stride Solution of a GaitSolution message (InputError if its joints are not the
+        model's coordinates, or if it was solved with another model)."""
+        if msg.model_id != self.model_id:
+            raise InputError(f"solution of model '{msg.model_id}', but the model given is '{self.model_id}' "
+                             "(give the model and edits the planner used: --model / --edits)")
+        names, model = list(msg.joint_names), self.model
+        if names != list(model.coordinate_names):
+            raise InputError(f"GaitSolution joints {names} are not the coordinates of model '{model.name}' "
+                             f"{list(model.coordinate_names)}")
+        n = len(msg.time)
+        q = np.asarray(msg.positions, dtype=float).reshape(n, len(names))
+        qd = np.asarray(msg.velocities, dtype=float).reshape(n, len(names))
+        states = {value_path(model, c): q[:, j] for j, c in enumerate(names)}
+        states.update({speed_path(model, c): qd[:, j] for j, c in enumerate(names)})
+        if len(msg.muscle_names):
+            a = np.asarray(msg.activations, dtype=float).reshape(n, len(msg.muscle_names))
+            states.update({activation_path(m): a[:, j] for j, m in enumerate(msg.muscle_names)})
+        return Solution(time=np.asarray(msg.time, dtype=float), states=states)
+
+    def from_message(self, msg) -> RecordedGait:
+        """A GaitSolution recomputed: GRFs, heels and COM from its stride with the model's
+        functions, measures by metrics.gait, next to what the message says."""
+        stride = self.stride_from_message(msg)
+        structure = self.predictor.structure
+        belt_velocity = -float(msg.belt_speed)
+        outputs = stride_outputs(self.model, structure, stride, belt_velocity)
+        measures = gait_measures(stride_data(self.model, structure, stride, outputs, belt_velocity),
+                                 self.settings.grf_threshold)
+        gap = max(float(np.max(np.abs(vector_to_ros(outputs[f"grf_{side}"]) -
+                                      np.array([[v.x, v.y, v.z] for v in getattr(msg, f"grf_{foot}")]))))
+                  for foot, side in FEET.items())
+        return RecordedGait(float(msg.belt_speed), bool(msg.from_cache), stride, outputs, measures,
+                            dict(zip(msg.measure_names, map(float, msg.measure_values))), gap,
+                            {"objective": float(msg.objective), "starts_tried": int(msg.starts_tried),
+                             "starts_converged": int(msg.starts_converged), "success": bool(msg.success)})
