@@ -22,11 +22,11 @@ def generate_launch_description() -> LaunchDescription:
     config = Path(get_package_share_directory(PACKAGE)) / "config"
     arguments = {
         "schedule_file": ("speeds_0.7_1.2_1.8.yaml", "protocol schedule: a path or a name under config/schedules"),
-        "intervals": ("12", "planner mesh intervals of a half cycle"),
+        "intervals": ("50", "planner mesh intervals of a half cycle (the validated mesh)"),
         "cache_folder": ("~/.cache/treadgait_ros/planner", "planner solution cache"),
         "bag": ("", "bag folder to record; empty: bags/treadgait_<UTC time>"),
         "warmup_speed": ("0.7", "m/s the planner solves before any command (the first stage's)"),
-        "start_delay": ("60.0", "s before the protocol starts its schedule (the planner's warm-up)"),
+        "start_delay": ("90.0", "s before the protocol starts its schedule (the planner's cold warm-up: about 65 s)"),
     }
     declared = [DeclareLaunchArgument(name, default_value=default, description=text)
                 for name, (default, text) in arguments.items()]

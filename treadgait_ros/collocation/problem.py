@@ -345,6 +345,25 @@ class OptimalControlProblem:
         """True when tf is an unknown."""
         return self.tf_bounds[0] < self.tf_bounds[1]
 
+    # what a transcription reads -------------------------------------------------------------
+    def der_symbol(self, name: str) -> ca.SX:
+        """The der() symbol of an implicit state (its time derivative as an unknown)."""
+        return self._der_symbols[name]
+
+    def state_rate(self, name: str) -> ca.SX:
+        """The time derivative of a state: its set_der expression, else its der() symbol."""
+        return self._derivatives[name] if name in self._derivatives else self._der_symbols[name]
+
+    @property
+    def integrals(self) -> tuple:
+        """The integrals in declaration order: each has symbol, integrand and name."""
+        return tuple(self._integrals)
+
+    def boundary_symbols(self, name: str) -> tuple[ca.SX, ca.SX]:
+        """The symbols of a state's or control's value at t0 and at tf (made on first use)."""
+        self._endpoint(0)
+        return self._boundary_symbols[name]
+
     def implicit_state_names(self) -> list[str]:
         """States whose derivative is a variable (declared through der())."""
         return [v.name for v in self.of_kind("state") if v.name in self._der_symbols]

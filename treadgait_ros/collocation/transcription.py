@@ -147,12 +147,11 @@ class Transcription:
         x = ca.vertcat(*[v.symbol for v in self.states])
         u = ca.vertcat(*[v.symbol for v in self.controls])
         p = ca.vertcat(*[v.symbol for v in self.params])
-        xd = ca.vertcat(*[ocp._der_symbols[n] for n in self.implicit])
-        f = ca.vertcat(*[ocp._derivatives[v.name] if v.name in ocp._derivatives
-                         else ocp._der_symbols[v.name] for v in self.states])
+        xd = ca.vertcat(*[ocp.der_symbol(n) for n in self.implicit])
+        f = ca.vertcat(*[ocp.state_rate(v.name) for v in self.states])
         res = ca.vertcat(*[ca.vec(r) for r in ocp.implicit_residuals])
         path = ca.vertcat(*[c.expr for c in ocp.path_constraints])
-        integ = ca.vertcat(*[i.integrand for i in ocp._integrals])
+        integ = ca.vertcat(*[i.integrand for i in ocp.integrals])
         sig = ocp.signal_symbols()
         try:
             return ca.Function("point", [x, u, xd, p, ocp.t, ocp.tf, sig], [f, res, path, integ])
@@ -164,11 +163,10 @@ class Transcription:
 
     def _boundary_function(self) -> ca.Function:
         ocp = self.ocp
-        ocp.at_t0(ca.SX(0))  # makes sure every variable has its boundary symbols
-        b0 = ca.vertcat(*[ocp._boundary_symbols[v.name][0] for v in self.states + self.controls])
-        bf = ca.vertcat(*[ocp._boundary_symbols[v.name][1] for v in self.states + self.controls])
+        b0 = ca.vertcat(*[ocp.boundary_symbols(v.name)[0] for v in self.states + self.controls])
+        bf = ca.vertcat(*[ocp.boundary_symbols(v.name)[1] for v in self.states + self.controls])
         p = ca.vertcat(*[v.symbol for v in self.params])
-        ints = ca.vertcat(*[i.symbol for i in ocp._integrals])
+        ints = ca.vertcat(*[i.symbol for i in ocp.integrals])
         g = ca.vertcat(*[c.expr for c in ocp.boundary_constraints])
         costs = ca.vertcat(*[c for c, _ in ocp.costs]) if ocp.costs else ca.SX(0, 1)
         try:
@@ -210,7 +208,7 @@ class Transcription:
         y = ca.vertcat(tf * f / ca.DM(sc["X"]) if nx else f, res, path, tf * integ)
         phi = ca.Function("phi", [z, c], [y])
         zb = ca.SX.sym("zb", 2 * (nx + nu) + npar + ntf)
-        ints = ca.SX.sym("integrals", len(ocp._integrals))
+        ints = ca.SX.sym("integrals", len(ocp.integrals))
         b0, bf, p, tfs = ca.vertsplit(zb, np.cumsum([0, nx + nu, nx + nu, npar, ntf]).tolist())
         xu_scale = ca.DM(np.concatenate([sc["X"], sc["U"]]))
         tf = tfs[0] * sc["TF"][0] if ntf else ca.SX(ocp.tf_bounds[0])
@@ -225,7 +223,7 @@ class Transcription:
         nx, nu = len(self.states), len(self.controls)
         nres = sum(r.numel() for r in ocp.implicit_residuals)
         npath = sum(c.expr.numel() for c in ocp.path_constraints)
-        nint = len(ocp._integrals)
+        nint = len(ocp.integrals)
         ny = nx + nres + npath + nint
         cols = np.arange(n)
         Z = np.vstack([self._index(b, r, cols) for b in ("X", "U", "XD")
@@ -445,7 +443,7 @@ class Transcription:
         x = ca.vertcat(*[v.symbol for v in self.states])
         u = ca.vertcat(*[v.symbol for v in self.controls])
         p = ca.vertcat(*[v.symbol for v in self.params])
-        xd = ca.vertcat(*[ocp._der_symbols[n] for n in self.implicit])
+        xd = ca.vertcat(*[ocp.der_symbol(n) for n in self.implicit])
         fn = ca.Function("sample", [x, u, xd, p, ocp.t, ocp.tf, ocp.signal_symbols()], [expr])
         n = solution.time.size
 

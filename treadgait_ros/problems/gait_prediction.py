@@ -9,7 +9,7 @@ A guess solved on another surface or speed is moved into this problem's frame fi
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -187,7 +187,7 @@ class GaitPredictor:
     def track(self, surface: Surface, progress=None) -> Solution:
         """The tracking solution, solved in the frame of settings.solve_frame at surface.speed
         and moved onto `surface`."""
-        frame = Surface(self.settings.solve_frame, surface.speed)
+        frame = replace(surface, kind=self.settings.solve_frame)
         start = reference_guess(self.model, self.reference, self.structure,
                                 treadmill=frame.kind == SurfaceKind.TREADMILL)
         tracking = self.problem(ProblemKind.TRACKING, frame.kind).solve(frame, start, self.options, progress)
@@ -208,7 +208,7 @@ class GaitPredictor:
             return (lambda info: progress(stage, info)) if progress else None
 
         built = self.build_time_s()
-        frame = Surface(self.settings.solve_frame, surface.speed)
+        frame = replace(surface, kind=self.settings.solve_frame)
         starts = self.settings.starts if guess is None else self.settings.warm_starts
         tracking = None
         origins = {"guess": guess}
