@@ -161,3 +161,16 @@ def test_a_file_that_is_not_mcap_is_named(tmp_path, capsys):
     assert "bag_0.mcap': not an MCAP file" in capsys.readouterr().err
     assert treadgait(["bag-repair", str(folder)]) == 2
     assert "not an MCAP file" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("start", [b"", b"\x89MCA"], ids=["empty", "cut-magic"])
+def test_a_file_killed_as_it_began_repairs_to_an_empty_bag(tmp_path, start):
+    folder = tmp_path / "bag"
+    folder.mkdir()
+    (folder / "bag_0.mcap").write_bytes(start)
+    reader = BagReader(folder)
+    assert reader.read_all() == [] and reader.truncated == [folder / "bag_0.mcap"]
+    assert treadgait(["bag-repair", str(folder)]) == 0
+    assert is_complete(folder / "bag_0.mcap")
+    with RosbagsReader(folder) as bag:
+        assert bag.message_count == 0

@@ -15,7 +15,7 @@ import pytest
 import yaml
 from rosbags.rosbag2 import Reader as RosbagsReader
 
-from ros_env import REPO, TOPIC_TYPES, node, probe, requires_msgs  # noqa: F401 (probe: fixture)
+from ros_env import REPO, TOPIC_TYPES, node, probe, requires_msgs, wait_until  # noqa: F401 (probe: fixture)
 from treadgait_ros.recording.typestore import bag_typestore
 from treadgait_ros.cli.main import main as treadgait
 from treadgait_ros.planning import SolutionCache
@@ -276,3 +276,36 @@ def test_protocol_planner_recorder_end_to_end_and_bag_validate_agrees(tmp_path, 
     assert all(r["from_cache"] for r in report["results"])
     rows = {row["name"]: row for row in report["results"][0]["rows"]}
     assert rows["step_length_m"]["published"] == pytest.approx(rows["step_length_m"]["recomputed"], abs=1e-6)
+
+
+def test_recorder_killed_mid_run_is_repaired_and_its_bag_validates(tmp_path, seeded, capsys):
+    """SIGKILL while the suite runs: bag-repair gives back every message the cut files hold, the
+    mcap and rosbags readers open the bag by its index, and bag-validate agrees."""
+    from mcap.reader import make_reader
+
+    bag = tmp_path / "bag"
+    recorder = node("recorder", tmp_path, "--params-file", str(REPO / "config" / "recorder.yaml"),
+                    "-p", f"output:={bag}", "-p", "flush_period:=0.2")
+    planner = start_planner(tmp_path, seeded[0], warmup_speed=CACHED[0])   # publishes its cached gait at once
+    try:
+        def recorded():
+            return BagReader(bag).read_all() if list(bag.glob("*.mcap")) else []
+
+        assert wait_until(lambda: sum(m.topic == "/gait/solution" for m in recorded()) == 1
+                          and sum(m.topic == "/joint_states" for m in recorded()) > 50, 30.0), recorder.output()
+        recorder.send(signal.SIGKILL)
+        assert recorder.wait() == -signal.SIGKILL
+    finally:
+        assert planner.stop() == 0, planner.output()
+    kept = recorded()
+    assert not (bag / "metadata.yaml").exists()
+    assert treadgait(["bag-repair", str(bag)]) == 0
+    for path in bag.glob("*.mcap"):
+        with path.open("rb") as stream:
+            assert make_reader(stream).get_summary() is not None
+    with RosbagsReader(bag) as reader:
+        assert reader.message_count == len(kept)
+    assert [(m.topic, m.log_time_ns) for m in BagReader(bag).read_all()] == [(m.topic, m.log_time_ns) for m in kept]
+    capsys.readouterr()
+    assert treadgait(["bag-validate", str(bag), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["agrees"]

@@ -8,8 +8,10 @@ import sys
 import pytest
 
 from treadgait_ros.errors import InputError
+from treadgait_ros.planning import GaitService
 from treadgait_ros.problems.gait_settings import load_gait_settings
 from treadgait_ros.settings import default_parameters
+from treadgait_ros.studies.paper_study import run_study
 from treadgait_ros.studies.study_settings import load_study_settings
 
 
@@ -106,8 +108,10 @@ def test_bad_study_settings_name_the_value(key, value, named):
 
 def test_study_speed_outside_the_gait_limits_is_refused_before_any_solve():
     params = dict(default_parameters("study.yaml", "treadgait_study"), belt_speeds=[0.7, 1.2, 2.6])
-    with pytest.raises(InputError, match="2.6"):
-        load_study_settings(params).gait_settings(load_gait_settings())
+    study = load_study_settings(params)
+    service = GaitService(study.gait_settings(load_gait_settings()))
+    with pytest.raises(InputError, match="study belt speed 2.6"):
+        run_study(None, None, service, study)   # no block motion either: the speeds come first
 
 
 def test_study_cli_refuses_a_bad_config_in_one_line(tmp_path):

@@ -109,11 +109,13 @@ class GaitService:
         return plan_from_result(result)
 
     def cached(self, surface: Surface) -> GaitPlan | None:
-        """The cached gait of a treadmill surface's speed, or None (no cache, no entry, overground)."""
+        """The cached gait of a treadmill surface's speed, or None (no cache, no entry, overground).
+        The entry holds the speed rounded to the cache's resolution: the plan is at that speed."""
         if self.cache is None or surface.kind != SurfaceKind.TREADMILL:
             return None
         entry = self.cache.get(surface.speed)
-        return None if entry is None else plan_from_entry(self.model, self.settings, entry, surface)
+        return None if entry is None else plan_from_entry(self.model, self.settings, entry,
+                                                          replace(surface, speed=entry.speed))
 
     # messages --------------------------------------------------------------------------------
     def message_fields(self, plan: GaitPlan) -> dict:

@@ -19,7 +19,7 @@ class SurfaceKind(StrEnum):
         try:
             return cls(value)
         except ValueError:
-            raise InputError(f"{what} must be one of {', '.join(cls)}, got {value!r}") from None
+            raise InputError(f"{what} must be " + " or ".join(f"'{k}'" for k in cls) + f", got {value!r}") from None
 
 
 class ProblemKind(StrEnum):

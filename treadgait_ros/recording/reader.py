@@ -114,10 +114,16 @@ MCAP_MAGIC = b"\x89MCAP0\r\n"
 
 def mcap_records(path: Path, truncated: Callable[[], None] | None = None) -> Iterator:
     """The records of one MCAP file in file order, chunks decompressed (CRCs checked), up to
-    the first record cut off or corrupt, where it stops and calls `truncated()`. InputError
-    for a file that does not begin as MCAP."""
+    the first record cut off or corrupt, where it stops and calls `truncated()`; so does a file
+    cut before the end of its magic (a writer killed as it began: no records). InputError for
+    a file that does not begin as MCAP."""
     with path.open("rb") as stream:
-        if stream.read(len(MCAP_MAGIC)) != MCAP_MAGIC:
+        start = stream.read(len(MCAP_MAGIC))
+        if start != MCAP_MAGIC:
+            if len(start) < len(MCAP_MAGIC) and MCAP_MAGIC.startswith(start):
+                if truncated is not None:
+                    truncated()
+                return
             raise InputError(f"'{path}': not an MCAP file (no MCAP magic at its start)")
         stream.seek(0)
         try:

@@ -9,6 +9,7 @@ is. Then metadata.yaml is written anew from all the files (rosbag2 version 9).
 from __future__ import annotations
 
 import os
+import struct
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -37,7 +38,7 @@ def is_complete(path: Path) -> bool:
     try:
         with path.open("rb") as stream:
             return make_reader(stream).get_summary() is not None
-    except (McapError, ValueError, OSError, EOFError):
+    except (McapError, ValueError, OSError, EOFError, struct.error):
         return False
 
 
