@@ -18,6 +18,7 @@
   <exec_depend>trajectory_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>tf2_msgs</exec_depend>
+  <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>treadgait_msgs</exec_depend>
   <!-- what launch/treadgait_demo.launch.py imports (a full ROS install: not in these pip wheels) -->
   <exec_depend>launch</exec_depend>

@@ -15,6 +15,7 @@ setup(
         ("share/" + PACKAGE, ["package.xml"]),
         ("share/" + PACKAGE + "/config", glob("config/*.yaml") + glob("config/*.xml")),
         ("share/" + PACKAGE + "/config/schedules", glob("config/schedules/*.yaml")),
+        ("share/" + PACKAGE + "/config/foxglove", glob("config/foxglove/*.json")),
         ("share/" + PACKAGE + "/launch", glob("launch/*.launch.py")),
     ],
     install_requires=["setuptools"],
@@ -29,6 +30,7 @@ setup(
             "protocol = treadgait_ros.nodes.protocol:main",
             "recorder = treadgait_ros.nodes.recorder:main",
             "planner = treadgait_ros.nodes.planner:main",
+            "live = treadgait_ros.nodes.live:main",
         ],
     },
 )

@@ -12,3 +12,7 @@
     status_rate: 2.0               # Hz of diagnostics (solver progress)
     service_timeout: 600.0         # s a gait/solve call waits for its solve
     warmup_speed: 0.0              # m/s solved (or read from the cache) and played at startup; 0: none
+    live_view: false               # serve the suite's topics to Foxglove over WebSocket (nodes/live.py)
+    live_host: 127.0.0.1           # its address: loopback unless live_allow_remote
+    live_port: 8765                # its port (0: any free one)
+    live_allow_remote: false       # true: let the live view listen on a non-loopback address

@@ -12,6 +12,9 @@
       - tf_static
       - grf/left
       - grf/right
+      - grf/left_bw
+      - grf/right_bw
+      - grf/markers
       - robot_description
       - diagnostics
     output: ""                 # bag folder to create; empty: bags/treadgait_<UTC time>

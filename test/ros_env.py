@@ -50,6 +50,9 @@ TOPIC_TYPES = {
     "/tf_static": "tf2_msgs/msg/TFMessage",
     "/grf/left": "geometry_msgs/msg/WrenchStamped",
     "/grf/right": "geometry_msgs/msg/WrenchStamped",
+    "/grf/left_bw": "geometry_msgs/msg/Vector3Stamped",
+    "/grf/right_bw": "geometry_msgs/msg/Vector3Stamped",
+    "/grf/markers": "visualization_msgs/msg/MarkerArray",
     "/robot_description": "std_msgs/msg/String",
     "/diagnostics": "diagnostic_msgs/msg/DiagnosticArray",
 }

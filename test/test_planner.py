@@ -17,8 +17,10 @@ from rosbags.rosbag2 import Reader as RosbagsReader
 
 from ros_env import REPO, TOPIC_TYPES, node, probe, requires_msgs, wait_until  # noqa: F401 (probe: fixture)
 from treadgait_ros.recording.typestore import bag_typestore
+from treadgait_ros.visualization.foxglove_layout import layout_topics
 from treadgait_ros.cli.main import main as treadgait
 from treadgait_ros.planning import SolutionCache
+from treadgait_ros.plotting.bag_frames import bag_frames_figure, bag_link_positions
 from treadgait_ros.problems.gait_prediction import GaitPredictor
 from treadgait_ros.problems.surface import Surface
 from treadgait_ros.recording.reader import BagReader
@@ -270,6 +272,18 @@ def test_protocol_planner_recorder_end_to_end_and_bag_validate_agrees(tmp_path, 
     urdf = next(msg.data for topic, msg in decoded if topic == "/robot_description")
     placed = {t.child_frame_id for topic, msg in decoded if topic != "/robot_description" for t in msg.transforms}
     assert set(re.findall(r'<link name="([^"]+)"', urdf)) == placed | {"treadmill"}
+    # the bundled Foxglove layout names only topics this bag holds, and its 3D view shows the model walking
+    assert layout_topics((REPO / "config" / "foxglove" / "treadgait.json").read_text()) <= set(counts)
+    start = min(m.log_time_ns for m in messages)
+    playing = (min(m.log_time_ns for m in messages if m.topic == "/gait/solution") - start) * 1e-9
+    instants = [playing + 0.3 + 0.2 * i for i in range(4)]                    # s into the recording
+    links, arrows = bag_link_positions(bag, instants)
+    pelvis = [p["pelvis"] for p in links]
+    assert all(0.8 < p[2] < 1.1 for p in pelvis)                               # standing height, m
+    feet = np.array([p["calcn_r"] - p["pelvis"] for p in links])
+    assert np.ptp(feet[:, 0]) > 0.1                                            # the right foot swings
+    assert any(arrows) and all(len(a) <= 2 for a in arrows)                    # GRF arrows, one a foot at most
+    assert bag_frames_figure(bag, tmp_path / "frames.png", instants).stat().st_size > 10_000
     assert treadgait(["bag-validate", str(bag), "--json"]) == 0
     report = json.loads(capsys.readouterr().out)
     assert report["agrees"] and [r["belt_speed_mps"] for r in report["results"]] == list(CACHED)

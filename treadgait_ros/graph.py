@@ -15,8 +15,15 @@ SOLVE_SERVICE = "gait/solve"                          # treadgait_msgs/SolveGait
 JOINT_STATES_TOPIC = "joint_states"                   # sensor_msgs/JointState, playback
 TF_TOPIC, TF_STATIC_TOPIC = "tf", "tf_static"         # tf2_msgs/TFMessage
 GRF_TOPICS = {"left": "grf/left", "right": "grf/right"}  # geometry_msgs/WrenchStamped
+GRF_BW_TOPICS = {"left": "grf/left_bw", "right": "grf/right_bw"}  # geometry_msgs/Vector3Stamped, force / body weight
+GRF_MARKERS_TOPIC = "grf/markers"                     # visualization_msgs/MarkerArray, GRF arrows at the COPs
 DESCRIPTION_TOPIC = "robot_description"               # std_msgs/String, URDF (latched)
 DIAGNOSTICS_TOPIC = "diagnostics"                     # diagnostic_msgs/DiagnosticArray
+# everything the suite publishes: what the live view serves by default
+SUITE_TOPICS = [BELT_SPEED_TOPIC, PROTOCOL_STATUS_TOPIC, SOLUTION_TOPIC, TRAJECTORY_TOPIC, JOINT_STATES_TOPIC,
+                TF_TOPIC, TF_STATIC_TOPIC, *GRF_TOPICS.values(), *GRF_BW_TOPICS.values(), GRF_MARKERS_TOPIC,
+                DESCRIPTION_TOPIC,
+                DIAGNOSTICS_TOPIC]
 
 
 def qualified(name: str, namespace: str = "/") -> str:

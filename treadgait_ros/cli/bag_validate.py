@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from treadgait_ros.errors import InputError
+from treadgait_ros.graph import TF_TOPIC, qualified
 from treadgait_ros.planning import GaitService
 from treadgait_ros.planning.recorded_run import compare, read_run
 
@@ -42,14 +43,22 @@ def add_parser(subparsers) -> None:
 
 
 def _plots(service: GaitService, run, bag: Path, folder: Path) -> list[Path]:
-    """gait.png (the last solution of each speed) and timeline.png (commands, GRF playback)."""
+    """gait.png (the last solution of each speed), timeline.png (commands, GRF playback) and
+    frames.png (the model as the bag's tf places it, 1 s after the last solution was published:
+    what Foxglove's 3D panel shows; when the bag holds tf)."""
+    from treadgait_ros.plotting.bag_frames import bag_frames_figure
     from treadgait_ros.plotting.gait_figure import gait_figure
     from treadgait_ros.plotting.timeline_figure import timeline_figure
 
     folder.mkdir(parents=True, exist_ok=True)
     latest = {f"{g.speed:.3f} m/s": g for _, g in run.gaits}
-    return [gait_figure(service.model, latest, folder / "gait.png", title=f"Recorded gait solutions, {bag.name}"),
-            timeline_figure(run, folder / "timeline.png")]
+    last = run.gaits[-1][0]
+    paths = [gait_figure(service.model, latest, folder / "gait.png", title=f"Recorded gait solutions, {bag.name}"),
+             timeline_figure(run, folder / "timeline.png")]
+    if qualified(TF_TOPIC, run.namespace) in run.topics:
+        paths.append(bag_frames_figure(bag, folder / "frames.png", [last + 1.0 + 0.15 * i for i in range(4)],
+                                       run.namespace))
+    return paths
 
 
 def run(args) -> int:

@@ -18,6 +18,7 @@ SUBCOMMANDS = [
     "predict",
     "study",
     "replay",
+    "live",
     "bag_validate",
     "bag_repair",
     "model_check",

@@ -14,6 +14,9 @@ and at `playback_rate` the gait playing (the last good one while a solve runs; p
   tf                  tf2_msgs/TFMessage, frames of the URDF (REP 103, root "treadmill")
   grf/left, grf/right geometry_msgs/WrenchStamped on each foot, frame "treadmill" (ROS axes),
                       torque about the treadmill origin
+  grf/left_bw, grf/right_bw  geometry_msgs/Vector3Stamped, that force in body weights
+  grf/markers         visualization_msgs/MarkerArray, each foot's GRF as an arrow from its centre
+                      of pressure (0.5 m a body weight; deleted in swing)
 once: tf_static (fixed joints) and robot_description (URDF of the model), both latched;
 at `status_rate`: diagnostics diagnostic_msgs/DiagnosticArray with the solver's progress.
 
@@ -34,15 +37,16 @@ import numpy as np
 import rclpy
 from builtin_interfaces.msg import Duration
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import TransformStamped, Vector3, WrenchStamped
+from geometry_msgs.msg import Point, TransformStamped, Vector3, Vector3Stamped, WrenchStamped
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Float64, String
+from std_msgs.msg import ColorRGBA, Float64, String
 from tf2_msgs.msg import TFMessage
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+from visualization_msgs.msg import Marker, MarkerArray
 from treadgait_msgs.msg import GaitSolution
 from treadgait_msgs.srv import SolveGait
 
@@ -50,16 +54,18 @@ from treadgait_ros.collocation.transcription import max_intervals
 from treadgait_ros.errors import InputError, TreadgaitError
 from treadgait_ros.models import ModelEdits
 from treadgait_ros.models.naming import speed_path, value_path
-from treadgait_ros.graph import (BELT_SPEED_TOPIC, DESCRIPTION_TOPIC, DIAGNOSTICS_TOPIC, GRF_TOPICS,
-                                 JOINT_STATES_TOPIC, SOLUTION_TOPIC, SOLVE_SERVICE, TF_STATIC_TOPIC, TF_TOPIC,
-                                 TRAJECTORY_TOPIC)
+from treadgait_ros.graph import (BELT_SPEED_TOPIC, DESCRIPTION_TOPIC, DIAGNOSTICS_TOPIC, GRF_BW_TOPICS,
+                                 GRF_MARKERS_TOPIC, GRF_TOPICS, JOINT_STATES_TOPIC, SOLUTION_TOPIC, SOLVE_SERVICE, TF_STATIC_TOPIC,
+                                 TF_TOPIC, TRAJECTORY_TOPIC)
 from treadgait_ros.nodes import declare
 from treadgait_ros.nodes.lifecycle import close, create, quiet_shutdown
+from treadgait_ros.nodes.live import declare_live_view
 from treadgait_ros.nodes.qos import LATCHED, STREAM
 from treadgait_ros.planning import GaitPlayback, GaitService, SolveWorker, speed_key
 from treadgait_ros.problems.gait_settings import load_gait_settings
 from treadgait_ros.settings import DATA_DIR, load_parameters
 from treadgait_ros.visualization import belt_transform, body_transforms, model_to_urdf, tree_transforms
+from treadgait_ros.visualization.grf_arrows import COLORS, grf_arrow
 from treadgait_ros.visualization.urdf import BELT_JOINT, ROOT
 
 LOG_EVERY = 25   # solver iterations between progress log lines
@@ -124,11 +130,16 @@ class PlannerNode(Node):
         self.joint_pub = self.create_publisher(JointState, JOINT_STATES_TOPIC, STREAM)
         self.tf_pub = self.create_publisher(TFMessage, TF_TOPIC, STREAM)
         self.grf_pubs = {foot: self.create_publisher(WrenchStamped, topic, STREAM) for foot, topic in GRF_TOPICS.items()}
+        self.grf_bw_pubs = {foot: self.create_publisher(Vector3Stamped, topic, STREAM)
+                            for foot, topic in GRF_BW_TOPICS.items()}
+        self.markers_pub = self.create_publisher(MarkerArray, GRF_MARKERS_TOPIC, STREAM)
+        self.body_weight = self.model.total_mass * -self.model.gravity[1]   # N
         self.diagnostics_pub = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, STREAM)
         self.create_publisher(String, DESCRIPTION_TOPIC, LATCHED).publish(String(data=model_to_urdf(self.model)))
         self._publish_static(self.create_publisher(TFMessage, TF_STATIC_TOPIC, LATCHED))
         self.create_subscription(Float64, BELT_SPEED_TOPIC, self._command, STREAM)
         self.create_service(SolveGait, SOLVE_SERVICE, self._solve, callback_group=ReentrantCallbackGroup())
+        self.live = declare_live_view(self, False)   # serves what this node publishes (and the protocol's)
         self.create_timer(1.0 / playback_rate, self._play)
         self.create_timer(1.0 / status_rate, self._status)
         self.worker.start()
@@ -328,6 +339,29 @@ class PlannerNode(Node):
             msg.wrench.force = Vector3(x=float(force[0]), y=float(force[1]), z=float(force[2]))
             msg.wrench.torque = Vector3(x=float(torque[0]), y=float(torque[1]), z=float(torque[2]))
             self.grf_pubs[foot].publish(msg)
+            in_bw = Vector3Stamped(vector=Vector3(x=float(force[0]) / self.body_weight, y=float(force[1]) / self.body_weight,
+                                                  z=float(force[2]) / self.body_weight))
+            in_bw.header.stamp, in_bw.header.frame_id = stamp, ROOT
+            self.grf_bw_pubs[foot].publish(in_bw)
+        self.markers_pub.publish(self._markers(sample, stamp))
+
+    def _markers(self, sample, stamp) -> MarkerArray:
+        """Each foot's GRF as an arrow from its centre of pressure (deleted while in swing)."""
+        markers = []
+        for i, (foot, (force, _)) in enumerate(sample.wrench.items()):
+            marker = Marker(ns="grf", id=i, type=Marker.ARROW)
+            marker.header.stamp, marker.header.frame_id = stamp, ROOT
+            arrow = grf_arrow(force, sample.cop[foot], self.body_weight, self.service.settings.grf_threshold)
+            if arrow is None:
+                marker.action = Marker.DELETE
+            else:
+                marker.action = Marker.ADD
+                marker.points = [Point(x=float(p[0]), y=float(p[1]), z=float(p[2])) for p in arrow]
+                marker.scale = Vector3(x=0.02, y=0.04, z=0.06)   # shaft and head diameters, head length [m]
+                marker.color = ColorRGBA(r=COLORS[foot][0], g=COLORS[foot][1], b=COLORS[foot][2], a=COLORS[foot][3])
+                marker.pose.orientation.w = 1.0
+            markers.append(marker)
+        return MarkerArray(markers=markers)
 
     def _status(self) -> None:
         """DiagnosticArray: OK idle, WARN solving or waiting, ERROR after a failed solve."""
@@ -366,6 +400,8 @@ def main(args=None) -> int:
     finally:
         signal.signal(signal.SIGINT, signal.SIG_IGN)   # a second interrupt must not cut the cleanup short
         stopped = node.worker.stop()
+        if node.live is not None:
+            node.live.close()
         executor.shutdown()
         close(node)
     rclpy.logging.get_logger("planner").info("stopped" if stopped else "stopped; the solver thread did not end")

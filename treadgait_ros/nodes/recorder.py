@@ -18,9 +18,9 @@ from rclpy.node import Node
 
 from treadgait_ros.errors import InputError
 from treadgait_ros.graph import BELT_SPEED_TOPIC, PROTOCOL_STATUS_TOPIC
-from treadgait_ros.nodes import declare, message_class
+from treadgait_ros.nodes import declare
 from treadgait_ros.nodes.lifecycle import close, create, spin_while
-from treadgait_ros.nodes.qos import matching_qos, offered_profiles
+from treadgait_ros.nodes.topic_tap import TopicTap, resolve_topics
 from treadgait_ros.recording.writer import BagFullError, BagWriter
 
 
@@ -30,11 +30,7 @@ class RecorderNode(Node):
     def __init__(self):
         super().__init__("recorder")
         topics = declare(self, "topics", [BELT_SPEED_TOPIC, PROTOCOL_STATUS_TOPIC], "topics to record")
-        # relative names resolve in the recorder's namespace (the suite's), absolute ones as given
-        try:
-            self.wanted = [self.resolve_topic_name(t) for t in topics]
-        except Exception as err:  # rclpy's name validation: InvalidTopicNameException and kin
-            raise InputError(f"parameter 'topics': {err}") from None
+        self.wanted = resolve_topics(self, topics)
         output = declare(self, "output", "", "bag folder to create; empty: bags/treadgait_<UTC time>")
         timeout = declare(self, "topic_timeout", 5.0, "s, warn about a topic not seen by then")
         discovery = declare(self, "discovery_period", 0.5, "s, how often the graph is searched")
@@ -52,47 +48,21 @@ class RecorderNode(Node):
             max_total_size=declare(self, "max_total_size", 0, "bytes of the whole bag (disk quota); 0: none"),
         )
         self.error: str | None = None
-        self.subscriptions_by_topic: dict[str, object] = {}
-        self.started = time.monotonic()
-        self.timeout, self.warned = timeout, False
-        self.create_timer(discovery, self._discover)
+        self.tap = TopicTap(self, self.wanted, self._add_topic, self._record, timeout)
+        self.create_timer(discovery, self.tap.discover)
         self.create_timer(flush, self._flush)
         self.get_logger().info(f"recording {', '.join(self.wanted)} into {self.writer.path} (if this "
                                f"process is killed: treadgait bag-repair {self.writer.path})")
 
-    def _discover(self) -> None:
-        """Subscribe to every wanted topic that has appeared; warn once about the missing ones."""
-        types = dict(self.get_topic_names_and_types())
-        for topic in self.wanted:
-            if topic not in self.subscriptions_by_topic and topic in types:
-                self._subscribe(topic, types[topic])
-        missing = [t for t in self.wanted if t not in self.subscriptions_by_topic]
-        if missing and not self.warned and time.monotonic() - self.started > self.timeout:
-            self.warned = True
-            self.get_logger().warning(
-                f"not seen after {self.timeout:.1f} s: {', '.join(missing)}; recording the others, still watching")
-
-    def _subscribe(self, topic: str, type_names: list[str]) -> None:
-        """A raw subscription to topic with its publishers' QoS, and its entry in the bag."""
-        if len(type_names) > 1:
-            self.get_logger().warning(f"topic {topic} has several types {type_names}; recording {type_names[0]}")
-        type_name = type_names[0]
-        profiles = offered_profiles(self.get_publishers_info_by_topic(topic))
-        try:
-            self.writer.add_topic(topic, type_name, profiles)
-            cls = message_class(type_name)
-        except InputError as err:
-            self.get_logger().error(f"cannot record {topic}: {err}")
-            self.subscriptions_by_topic[topic] = None
-            return
-        self.subscriptions_by_topic[topic] = self.create_subscription(
-            cls, topic, lambda data, name=topic: self._record(name, data), matching_qos(profiles), raw=True)
+    def _add_topic(self, topic: str, type_name: str, profiles: list[dict]) -> None:
+        """A topic's entry in the bag (InputError: its type's definition cannot be found)."""
+        self.writer.add_topic(topic, type_name, profiles)
         self.get_logger().info(f"recording {topic} [{type_name}]")
 
-    def _record(self, topic: str, data: bytes) -> None:
-        """Write one message's bytes, stamped with the receive time."""
+    def _record(self, topic: str, data: bytes, time_ns: int) -> None:
+        """Write one message's bytes, stamped with the receive time [ns since epoch]."""
         if self.error is None:
-            self._guard(lambda: self.writer.write(topic, data, time.time_ns()))
+            self._guard(lambda: self.writer.write(topic, data, time_ns))
 
     def _flush(self) -> None:
         """Send the open chunk to disk."""

@@ -18,6 +18,7 @@ from treadgait_ros.planning.plan import GaitPlan
 from treadgait_ros.problems.gait_structure import gait_structure
 from treadgait_ros.models.naming import speed_path
 from treadgait_ros.visualization import configurations, rest_configuration, wrench_to_ros
+from treadgait_ros.visualization.frames import vector_to_ros
 
 FEET = {"left": "l", "right": "r"}
 
@@ -26,8 +27,9 @@ FEET = {"left": "l", "right": "r"}
 class PlaybackSample:
     """One instant: q (nq,) [rad or m] and qd (nq,) [rad/s or m/s] in model.coordinate_names order;
     wrench[foot] = (force (3,) [N], torque (3,) [N m] about the treadmill origin), ROS axes, for
-    foot 'left' / 'right'; belt_x [m] belt displacement along x; phase_s [s] into the stride;
-    speed [m/s] of the played gait (None: rest pose)."""
+    foot 'left' / 'right'; cop[foot] (3,) [m] its centre of pressure, ROS axes, treadmill frame;
+    belt_x [m] belt displacement along x; phase_s [s] into the stride; speed [m/s] of the
+    played gait (None: rest pose)."""
 
     q: np.ndarray
     qd: np.ndarray
@@ -35,6 +37,7 @@ class PlaybackSample:
     belt_x: float
     phase_s: float
     speed: float | None
+    cop: dict
 
 
 class _Loop:
@@ -52,6 +55,7 @@ class _Loop:
         self.qd[:, forward] -= drift / self.period
         self.wrench = {foot: wrench_to_ros(plan.outputs[f"grf_{side}"], plan.outputs[f"cop_{side}"])
                        for foot, side in FEET.items()}
+        self.cop = {foot: vector_to_ros(plan.outputs[f"cop_{side}"]) for foot, side in FEET.items()}
 
     def at(self, phase: float):
         """Index i and weight w of the linear interpolation at phase [s]: (1 - w) row i + w row i+1."""
@@ -103,7 +107,8 @@ class GaitPlayback:
             if loop is None:
                 zero = np.zeros(3)
                 return PlaybackSample(self._rest.copy(), np.zeros_like(self._rest),
-                                      {foot: (zero, zero) for foot in FEET}, self._belt_x, 0.0, None)
+                                      {foot: (zero, zero) for foot in FEET}, self._belt_x, 0.0, None,
+                                      {foot: zero for foot in FEET})
             phase = (now - self._origin) % loop.period
             i, w = loop.at(phase)
 
@@ -111,4 +116,5 @@ class GaitPlayback:
                 return (1.0 - w) * rows[i] + w * rows[i + 1]
 
             wrench = {foot: (lerp(force), lerp(torque)) for foot, (force, torque) in loop.wrench.items()}
-            return PlaybackSample(lerp(loop.q), lerp(loop.qd), wrench, self._belt_x, phase, loop.speed)
+            return PlaybackSample(lerp(loop.q), lerp(loop.qd), wrench, self._belt_x, phase, loop.speed,
+                                  {foot: lerp(cop) for foot, cop in loop.cop.items()})

@@ -24,13 +24,15 @@ from treadgait_ros.recording.typestore import bag_typestore
 @dataclass(frozen=True)
 class RecordedRun:
     """A recorded run: its namespace, each solution recomputed with its receive time [s],
-    belt-speed commands and played vertical GRF per foot as [(t [s], value)], stage timing."""
+    belt-speed commands and played vertical GRF per foot as [(t [s], value)], stage timing,
+    and the names of every topic the bag holds."""
 
     namespace: str
     gaits: list[tuple[float, RecordedGait]]
     commands: list[tuple[float, float]]
     vertical_grf_bw: dict[str, list[tuple[float, float]]]
     stages: list[StageTiming]
+    topics: frozenset[str]
 
 
 def suite_namespace(topics, namespace: str | None, bag: Path) -> str:
@@ -71,7 +73,8 @@ def read_run(bag: Path, service: GaitService, namespace: str | None = None) -> R
             commands.append((t, float(store.deserialize_cdr(m.data, m.type_name).data)))
         elif m.topic in grf:
             vertical[grf[m.topic]].append((t, store.deserialize_cdr(m.data, m.type_name).wrench.force.z / weight))
-    return RecordedRun(ns, gaits, commands, vertical, stage_timing(commands, [(t, g.speed) for t, g in gaits]))
+    return RecordedRun(ns, gaits, commands, vertical, stage_timing(commands, [(t, g.speed) for t, g in gaits]),
+                       frozenset(reader.topics))
 
 
 def compare(gait: RecordedGait, rtol: float, atol: float) -> list[tuple[str, float, float | None, bool]]:
