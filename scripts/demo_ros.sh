@@ -8,6 +8,7 @@
 # frame "treadmill"), gait.png, timeline.png, validation.txt and the nodes' logs.
 #   INTERVALS   planner mesh intervals (default 50, the validated mesh: about 4 minutes on 2 cores)
 #   CACHE       planner solution cache (default $OUT/cache; delete it to solve everything again)
+#   LIVE_VIEW   set to 1 to serve the topics to Foxglove while it runs (ws://127.0.0.1:${LIVE_PORT:-8765})
 #   SKIP_SETUP  set to 1 to skip scripts/setup.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -27,6 +28,8 @@ cat > "$OUT/planner_demo.yaml" <<EOF
     intervals: $INTERVALS
     cache_folder: $CACHE
     warmup_speed: ${SPEEDS[0]}   # the first stage's gait is ready (and the solver built) before the belt starts
+    live_view: $([ "${LIVE_VIEW:-0}" = 1 ] && echo true || echo false)
+    live_port: ${LIVE_PORT:-8765}
 EOF
 
 PIDS=()
@@ -69,4 +72,4 @@ sleep 2   # a few seconds of the last gait's playback
 stop_all
 tail -1 "$OUT/recorder.log"
 .venv/bin/treadgait bag-validate "$OUT/bag" --plots "$OUT" | tee "$OUT/validation.txt"
-echo "[demo] results in $OUT: bag/ (Foxglove), gait.png, timeline.png, validation.txt"
+echo "[demo] results in $OUT: bag/ (Foxglove, layout config/foxglove/treadgait.json), gait.png, timeline.png, frames.png, validation.txt"
