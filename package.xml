@@ -28,7 +28,7 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
-  <!-- casadi, mcap and rosbags have no rosdep keys on every platform: pip-installed from requirements.txt -->
+  <!-- casadi, mcap, rosbags and foxglove-sdk have no rosdep keys on every platform: pip-installed from requirements.txt -->
 
   <test_depend>python3-pytest</test_depend>
   <!-- the linter of the test command (ruff.toml) is pip-installed from requirements.txt -->

@@ -127,7 +127,8 @@ def bag_frames_figure(bag: Path, path: Path, times_s=None, namespace: str = "/")
             if child in bodies and parent in bodies:
                 ax.plot([links[parent][0], origin[0]], [links[parent][2], origin[2]], "k-", lw=2)
         for tail, head in feet:
-            ax.annotate("", head[[0, 2]], tail[[0, 2]], arrowprops={"color": "tab:red", "width": 1.5})
+            ax.annotate("", head[[0, 2]], tail[[0, 2]],
+                        arrowprops={"color": "tab:red", "width": 1.5, "headwidth": 5, "headlength": 5})
         ax.axhline(0.0, color="0.5", lw=1)
         ax.set_aspect("equal")
         ax.set_xlim(-0.8, 0.8)
