@@ -22,6 +22,8 @@ import casadi as ca
 import numpy as np
 import scipy.sparse as sp
 
+from treadgait_ros.collocation.point_derivatives import point_derivatives
+
 
 def default_threads() -> int:
     """Evaluation threads of the mapped point functions: TREADGAIT_THREADS, else every core."""
@@ -79,11 +81,6 @@ def _dm(matrix: sp.spmatrix) -> ca.DM:
     return ca.DM(sparsity, m.data)
 
 
-def _nonzeros(expr: ca.SX) -> ca.SX:
-    """The structural nonzeros of a sparse SX matrix as a column (column-major order)."""
-    return ca.sparsity_cast(expr, ca.Sparsity.dense(expr.nnz(), 1))
-
-
 class SeparableNLP:
     """Value and derivative functions of a separable NLP (see the module docstring).
 
@@ -103,50 +100,22 @@ class SeparableNLP:
         C_w, C_y = _csc(C_w, (ng, nw)), _csc(C_y, (ng, ny * self.n))
         C_b, Q = _csc(C_b, (ng, ngb)), _csc(Q, (nI, ny * self.n))
 
-        # Symbolic derivatives of one point and of the boundary.
-        z = ca.SX.sym("z", point.size1_in(0))
-        c = ca.SX.sym("c", point.size1_in(1))
-        mu = ca.SX.sym("mu", ny)
-        y = point(z, c)
-        jac, (hess, _) = ca.jacobian(y, z), ca.hessian(ca.dot(mu, y), z)
-        opts = {"cse": True}
-        self.point = point
-        self.point_jac = ca.Function("point_jac", [z, c], [_nonzeros(jac)], opts)
-        self.point_hess = ca.Function("point_hess", [z, c, mu], [_nonzeros(hess)], opts)
-        zbs, I = ca.SX.sym("zb", zb.size), ca.SX.sym("I", nI)
-        gb, costb = boundary(zbs, I)
-        nu = ca.SX.sym("nu", ngb + costb.numel())
-        lag = ca.dot(nu, ca.vertcat(gb, costb))
-        jb = ca.jacobian(gb, zbs)
-        hb, _ = ca.hessian(lag, zbs)
-        fb = ca.sum1(costb) if costb.numel() else ca.SX(0)
-        self.boundary = boundary
-        # first order (Jacobian, gradient) and second order (Hessian) apart: each NLP function
-        # evaluates only what it needs
-        self.boundary_first = ca.Function(
-            "boundary_first", [zbs, I],
-            [_nonzeros(jb), ca.jacobian(gb, I), ca.gradient(fb, zbs), ca.gradient(fb, I)], opts)
-        self.boundary_second = ca.Function(
-            "boundary_second", [zbs, I, nu],
-            [_nonzeros(hb), ca.gradient(lag, I), ca.jacobian(ca.gradient(lag, I), zbs).T,
-             ca.hessian(lag, I)[0]], opts)
-        # the rows of y that the integrals read, their Jacobian alone (for the Hessian's
-        # second-order terms through I, which need dI/dw but not the whole point Jacobian) and
-        # their vector-Jacobian product (for the objective's gradient through I)
+        # Derivatives of one point and of the boundary (built once, kept on disk)
+        self.point, self.boundary = point, boundary
         self.integrand_rows = np.unique(Q.tocoo().col % ny) if Q.nnz else np.zeros(0, np.int64)
-        yq = y[self.integrand_rows.tolist()]
-        qjac = ca.jacobian(yq, z)
-        self.point_integrand_jac = ca.Function("point_integrand_jac", [z, c], [_nonzeros(qjac)], opts)
-        muq = ca.SX.sym("muq", yq.numel())
-        self.point_integrand_vjp = ca.Function("point_integrand_vjp", [z, c, muq],
-                                               [ca.jtimes(yq, z, muq, True)], opts)
+        derived = point_derivatives(point, boundary, self.integrand_rows)
+        self.derivatives_from_cache = derived.from_cache
+        f = derived.functions
+        self.point_jac, self.point_hess = f["point_jac"], f["point_hess"]
+        self.boundary_first, self.boundary_second = f["boundary_first"], f["boundary_second"]
+        self.point_integrand_jac, self.point_integrand_vjp = f["point_integrand_jac"], f["point_integrand_vjp"]
 
         # Where each nonzero lands.
         n = self.n
-        jr, jc = np.array(jac.sparsity().get_triplet())
+        jr, jc = derived.sparsity["jac"]
         point_rows = (jr[:, None] + ny * np.arange(n)[None, :]).T.ravel()  # rows of vec(Y)
         point_cols = Z[jc, :].T.ravel()
-        br, bc = np.array(jb.sparsity().get_triplet()) if jb.nnz() else (np.zeros(0, int),) * 2
+        br, bc = derived.sparsity["boundary_jac"]
         self.jac_sparsity, self.jac_map, self.jac_const = _assemble(
             (ng, nw), point_rows.size + br.size,
             [_product_map(C_y, point_rows, point_cols, 0),
@@ -156,15 +125,15 @@ class SeparableNLP:
         # rows alone (hess_lag)
         self.qj_sparsity, self.qj_map, _ = _assemble(
             (nI, nw), point_rows.size, [_product_map(Q, point_rows, point_cols, 0)])
-        qr, qc = np.array(qjac.sparsity().get_triplet()) if qjac.nnz() else (np.zeros(0, int),) * 2
+        qr, qc = derived.sparsity["integrand_jac"]
         q_rows = (self.integrand_rows[qr][:, None] + ny * np.arange(n)[None, :]).T.ravel()
         _, self.qj_integrand_map, _ = _assemble(  # the same sparsity: Q reads only those rows
             (nI, nw), q_rows.size, [_product_map(Q, q_rows, Z[qc, :].T.ravel(), 0)])
-        hr, hc = np.array(hess.sparsity().get_triplet())
+        hr, hc = derived.sparsity["hess"]
         point_hr, point_hc = Z[hr, :].T.ravel(), Z[hc, :].T.ravel()
         keep = point_hr <= point_hc
         ids = np.flatnonzero(keep)
-        bhr, bhc = np.array(hb.sparsity().get_triplet()) if hb.nnz() else (np.zeros(0, int),) * 2
+        bhr, bhc = derived.sparsity["boundary_hess"]
         bkeep = zb[bhr] <= zb[bhc]
         self.hess_sparsity, self.hess_map, _ = _assemble(
             (nw, nw), point_hr.size + bhr.size,
@@ -177,7 +146,7 @@ class SeparableNLP:
         self.point_scatter = sp.csr_matrix((np.ones(nz * n), (Z.T.ravel(), np.arange(nz * n))),
                                            shape=(nw, nz * n))
         self.Z, self.zb, self.consts = Z, zb, consts
-        self.n_costs, self.n_integrals = costb.numel(), nI
+        self.n_costs, self.n_integrals = boundary.numel_out(1), nI
         self.threads = max(1, int(threads))
         self._build_functions()
 
