@@ -19,7 +19,7 @@ JSON_KEYS = ("converged", "status", "iterations", "solve_time_s", "objective", "
              "peak_hip_extension_deg", "peak_ankle_plantarflexion_deg", "mean_com_speed_ground_mps",
              "mean_vgrf_bw", "belt_speed_mps", "walking_speed_mps", "surface", "intervals",
              "chosen_start", "chosen_index", "starts_tried", "starts_converged", "objective_range",
-             "max_joint_rmse_to_chosen_deg", "starts")
+             "max_joint_rmse_to_chosen_deg", "starts", "active_bounds")
 
 
 def add_parser(subparsers) -> None:
@@ -64,7 +64,8 @@ def run(args) -> int:
         print(f"{label}: {m['status']} after {m['iterations']} iterations, {m['solve_time_s']:.1f} s; "
               f"step {m['step_time_s']:.3f} s, {m['step_length_m']:.3f} m; peak vGRF "
               f"{m['peak_vgrf_bw']:.2f} BW; start {m['chosen_start']} of "
-              f"{m['starts_converged']}/{m['starts_tried']} converged")
+              f"{m['starts_converged']}/{m['starts_tried']} converged; on bounds: "
+              f"{', '.join(m['active_bounds']) or 'none'}")
     if not m["converged"]:
         print(f"treadgait predict: the solver did not converge ({m['status']}); the last iterate "
               f"is in {out}", file=sys.stderr)

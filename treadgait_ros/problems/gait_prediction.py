@@ -18,6 +18,7 @@ from treadgait_ros.io.sto import read_sto
 from treadgait_ros.errors import TreadgaitError
 from treadgait_ros.metrics.gait import GAIT_MEASURES, StrideData, gait_measures
 from treadgait_ros.metrics.gait_cycle import ANGLES, curve_rmse
+from treadgait_ros.problems.active_bounds import active_bounds
 from treadgait_ros.problems.gait_cycle import change_frame, full_stride, perturbed, reference_guess
 from treadgait_ros.problems.gait_problem import predictive_problem, tracking_problem
 from treadgait_ros.problems.surface import ProblemKind, Surface, SurfaceKind
@@ -148,6 +149,7 @@ def measure(model, settings: GaitSettings, half: Solution, surface: Surface) -> 
         "belt_speed_mps": surface.speed if surface.kind == SurfaceKind.TREADMILL else 0.0,
         "walking_speed_mps": surface.speed, "surface": surface.kind,
         "intervals": int(half.meta.get("intervals", settings.intervals)),
+        "active_bounds": active_bounds(model, settings, half, half.meta.get("kind", "predictive") != "tracking"),
     })
     return stride, outputs, measures
 

@@ -64,7 +64,9 @@ class GaitProblem:
         return sol
 
 
-def _coordinate_bounds(model, settings: GaitSettings) -> list[tuple[float, float]]:
+def coordinate_bounds(model, settings: GaitSettings) -> list[tuple[float, float]]:
+    """(lower, upper) [rad or m] of each coordinate in model order: the settings' bounds, else
+    the coordinate's range in the .osim file."""
     kinds = coordinate_kinds(model)
     out = []
     for name in model.coordinate_names:
@@ -86,7 +88,7 @@ def _build(model, settings: GaitSettings, surface_kind: SurfaceKind, kind: Probl
     speed = ocp.add_parameters([SPEED], 0.0, np.inf, guess=1.0)
     belt_velocity = -speed if surface_kind == SurfaceKind.TREADMILL else ca.SX(0.0)
     names = model.coordinate_names
-    bounds = _coordinate_bounds(model, settings)
+    bounds = coordinate_bounds(model, settings)
     forward = structure.forward_coordinate
     initial = [0.0 if n == forward else None for n in names]
     q = ocp.add_states([value_path(model, n) for n in names], [b[0] for b in bounds],

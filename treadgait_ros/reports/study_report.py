@@ -102,6 +102,9 @@ def render(r: StudyResult, settings) -> str:
         lines.append(f"| {key} | " + " | ".join(_f(v) for v in ours.values()) +
                      f" | {_f(paper[0.7], 2)} | {_f(paper[1.8], 2)} | {_diff(ours.get(0.7), paper[0.7])} | "
                      f"{_diff(ours.get(1.8), paper[1.8])} | {trend} | {ptrend} |")
+    lines += ["", "Bounds the optima lie on (a gait on a bound is shaped by the bound, not by its cost):", ""]
+    lines += [f"- {s:g} m/s: " + (", ".join(res.measures["active_bounds"]) or "none")
+              for s, res in r.treadmill.items()]
     lines += ["", "Hip extension is OpenSim's hip angle (femur to pelvis); thigh extension is the "
               "femur's angle behind the vertical (pelvis tilt plus hip flexion). The reference gait "
               "of Falisse et al. never extends the hip past the pelvis either (its least hip flexion "
