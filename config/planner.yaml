@@ -7,7 +7,7 @@
     # intervals, tolerance and speed_limits ([lo, hi] m/s; commands outside are rejected) default to
     # the gait settings' and may be set at run time (checked, then applied from the next solve)
     cache_folder: ~/.cache/treadgait_ros/planner   # solutions on disk, keyed by model, settings, speed
-    settle_time: 0.5               # s an uncached command must hold before its solve starts
+    settle_time: 0.5               # s an uncached command must hold (and be seen again after; sent once: 3x) before its solve
     playback_rate: 50.0            # Hz of joint_states, tf, grf/left, grf/right
     status_rate: 2.0               # Hz of diagnostics (solver progress)
     service_timeout: 600.0         # s a gait/solve call waits for its solve

@@ -245,3 +245,29 @@ def wait_for(predicate, timeout: float = 10.0) -> bool:
             return True
         time.sleep(0.01)
     return bool(predicate())
+
+
+def test_a_settled_command_waits_to_be_seen_again_so_a_stalled_feed_cannot_start_a_stale_one(tmp_path, solved):
+    settings, _, result = solved
+    fake = FakeService(result, SolutionCache(tmp_path, settings))
+    fake.release.set()
+    plans = []
+    worker = SolveWorker(fake, plans.append, lambda s, m: None)
+    worker.start()
+    try:
+        worker.request(belt(1.5), settle=0.2)        # mid-ramp; then the feed stalls for 0.3 s
+        time.sleep(0.3)
+        assert fake.asked == [] and worker.progress.state == "waiting"
+        worker.request(belt(1.8), settle=0.2)        # the commands queued behind the stall
+        worker.confirm(1.8)                          # seen again, but before its settle time
+        time.sleep(0.1)
+        assert fake.asked == []
+        time.sleep(0.15)
+        worker.confirm(1.8)                          # seen again after it: starts at once
+        assert wait_for(lambda: len(plans) == 1) and fake.asked == [(1.8, False)]
+        worker.request(belt(1.1), settle=0.1)        # sent once: starts after 3 settle times
+        started = time.monotonic()
+        assert wait_for(lambda: len(plans) == 2) and time.monotonic() - started >= 0.3
+        assert [s for s, _ in fake.asked] == [1.8, 1.1]
+    finally:
+        assert worker.stop(5.0)

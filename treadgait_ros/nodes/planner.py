@@ -3,7 +3,8 @@
 Subscribes to std_msgs/Float64 treadmill/belt_speed_cmd [m/s, + = belt moving posteriorly];
 a NaN, negative or out-of-limit command is logged as an error and ignored. A new speed is served
 from the disk cache at once, else solved in the worker thread (planning.worker: the latest command
-only, once it has held `settle_time` s, warm-started from the nearest cached gait). Serves
+only, once it has held `settle_time` s and been seen again, warm-started from the nearest
+cached gait). Serves
 treadgait_msgs/SolveGait gait/solve. A new gait (served or solved) is played and published unless
 the commanded speed's gait already plays (a late solve of an older command is only cached). Names
 are relative to the node's namespace (nodes/__init__). Publishes:
@@ -100,7 +101,7 @@ class PlannerNode(Node):
         limits = declare(self, "speed_limits", list(gait.speed_limits),
                          "[lower, upper] m/s of admissible commands (run time: at once)", dynamic=True)
         cache_folder = declare(self, "cache_folder", "~/.cache/treadgait_ros/planner", "folder of cached solutions")
-        self.settle = declare(self, "settle_time", 0.5, "s a new uncached command must hold before its solve starts",
+        self.settle = declare(self, "settle_time", 0.5, "s a new uncached command must hold (and be seen again) before its solve",
                               low=0.0, high=3600.0, dynamic=True)
         playback_rate = declare(self, "playback_rate", 50.0, "Hz of joint_states, tf and grf/* playback",
                                 low=0.1, high=1000.0)
@@ -197,6 +198,7 @@ class PlannerNode(Node):
         self.rejected = None
         speed = surface.speed
         if self.target is not None and speed_key(speed) == speed_key(self.target):
+            self.worker.confirm(speed)   # the pending command holds
             return
         self.target = speed
         playing = self.playback.speed

@@ -3,7 +3,12 @@ GaitService (planning.gait_service), the one it was last given by use().
 
 Requests coalesce: a new command replaces the pending one (only the latest command is solved
 next), and it waits `settle` s without a newer command before it starts (a ramp of commands is
-not solved step by step). Kept requests (service calls) are never replaced and go first. Each
+not solved step by step). It starts once the command has been seen again (confirm()) after
+those `settle` s, or after UNCONFIRMED_SETTLES x `settle` s without another command (a command
+sent once). The repeat guards against a stall of the node that feeds the worker: commands
+queued behind the stall would replace the pending one (seen: a mid-ramp command, 1.5 m/s, held
+for 0.5 s while the node handled nothing and was solved in place of 1.8 m/s). Kept requests
+(service calls) are never replaced and go first. Each
 solve is warm-started from the nearest cached solution (none: the strategy's cold starts); a
 converged one is cached. Results, failures and progress go to callbacks, called from the thread.
 """
@@ -14,8 +19,11 @@ import time
 from dataclasses import dataclass, replace
 
 from treadgait_ros.errors import TreadgaitError
+from treadgait_ros.planning.cache import speed_key
 from treadgait_ros.planning.plan import GaitPlan
 from treadgait_ros.problems.surface import Surface
+
+UNCONFIRMED_SETTLES = 3   # a command never seen again starts after this many settle times
 
 
 @dataclass(frozen=True)
@@ -44,7 +52,8 @@ class SolveWorker:
         self.service = service
         self.on_plan, self.on_failure, self.on_progress = on_plan, on_failure, on_progress
         self._lock = threading.Condition()
-        self._command: tuple[Surface, float] | None = None   # (surface, due monotonic time)
+        self._command: tuple[Surface, float, float] | None = None   # (surface, due, settle [s])
+        self._confirmed = -1.0   # monotonic time the pending command was last seen again
         self._kept: list[Surface] = []
         self._stopping = False
         self._progress = Progress()
@@ -73,8 +82,17 @@ class SolveWorker:
             if keep:
                 self._kept.append(surface)
             else:
-                self._command = (surface, time.monotonic() + settle)
+                self._command = (surface, time.monotonic() + settle, settle)
+                self._confirmed = -1.0
             self._lock.notify_all()
+
+    def confirm(self, speed: float) -> None:
+        """A command of this speed [m/s] was seen again: if it is the pending one (to the
+        cache's resolution), it may start once its settle time has passed."""
+        with self._lock:
+            if self._command is not None and speed_key(self._command[0].speed) == speed_key(speed):
+                self._confirmed = time.monotonic()
+                self._lock.notify_all()
 
     def cancel_command(self) -> None:
         """Forget the pending command (it was answered otherwise, e.g. from the cache)."""
@@ -98,11 +116,13 @@ class SolveWorker:
                 if self._kept:
                     return self._kept.pop(0)
                 if self._command is not None:
-                    surface, due = self._command
-                    wait = due - time.monotonic()
-                    if wait <= 0:
+                    surface, due, settle = self._command
+                    now = time.monotonic()
+                    latest = due + (UNCONFIRMED_SETTLES - 1) * settle
+                    if now >= due and (self._confirmed >= due or now >= latest):
                         self._command = None
                         return surface
+                    wait = (due if now < due else latest) - now
                     self._set(Progress("waiting", surface.speed))
                     self._lock.wait(wait)
                 else:
