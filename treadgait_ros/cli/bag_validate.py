@@ -46,7 +46,7 @@ def _plots(service: GaitService, run, bag: Path, folder: Path) -> list[Path]:
     """gait.png (the last solution of each speed), timeline.png (commands, GRF playback) and
     frames.png (the model as the bag's tf places it, 1 s after the last solution was published:
     what Foxglove's 3D panel shows; when the bag holds tf)."""
-    from treadgait_ros.plotting.bag_frames import bag_frames_figure
+    from treadgait_ros.plotting.bag_frames import frames_figure
     from treadgait_ros.plotting.gait_figure import gait_figure
     from treadgait_ros.plotting.timeline_figure import timeline_figure
 
@@ -56,8 +56,8 @@ def _plots(service: GaitService, run, bag: Path, folder: Path) -> list[Path]:
     paths = [gait_figure(service.model, latest, folder / "gait.png", title=f"Recorded gait solutions, {bag.name}"),
              timeline_figure(run, folder / "timeline.png")]
     if qualified(TF_TOPIC, run.namespace) in run.topics:
-        paths.append(bag_frames_figure(bag, folder / "frames.png", [last + 1.0 + 0.15 * i for i in range(4)],
-                                       run.namespace))
+        paths.append(frames_figure(run.messages, run.store, bag, folder / "frames.png",
+                                   [last + 1.0 + 0.15 * i for i in range(4)], run.namespace))
     return paths
 
 

@@ -24,7 +24,7 @@ def cycle_curves(model, result) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     stride = result.stride
     time = stride.time - stride.time[0]
     start = result.measures["heel_strike_r_s"]
-    bw = model.total_mass * -model.gravity[1]
+    bw = model.weight
     curves = {name: over_cycle(time, np.rad2deg(stride[value_path(model, name)]), start)
               for name in ANGLES}
     curves["vgrf_r"] = over_cycle(time, result.outputs["grf_r"][:, 1] / bw, start)

@@ -43,6 +43,7 @@ class Model:
         self.n_actuators, self.n_contacts = len(self.actuator_names), len(self.contact_names)
         self.total_mass = mb.total_mass
         self.gravity = mb.gravity.copy()
+        self.weight = self.total_mass * -self.gravity[1]   # N, the body weight (gravity along -y)
         self.actuator_optimal_force = np.array([a.optimal_force for a in spec.actuators])
         self.actuator_control_bounds = (np.array([a.min_control for a in spec.actuators]),
                                         np.array([a.max_control for a in spec.actuators]))

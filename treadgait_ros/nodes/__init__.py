@@ -39,6 +39,25 @@ def use_loopback_defaults() -> None:
     os.environ.setdefault("FASTRTPS_DEFAULT_PROFILES_FILE", str(config_dir() / "fastdds_loopback.xml"))
 
 
+def speed_limits_value(value) -> tuple[float, float]:
+    """The speed_limits parameter as a pair [m/s]; InputError naming the parameter otherwise."""
+    if len(value) != 2:
+        raise InputError(f"parameter 'speed_limits' must be [lower, upper] m/s, got {list(value)}")
+    return float(value[0]), float(value[1])
+
+
+def declare_gait_settings(node, limits_description: str, dynamic: bool = False):
+    """Declare `gait_config` (a gait settings YAML; empty: config/gait.yaml) and `speed_limits`
+    (default: those settings'); the settings with those limits (InputError for bad ones)."""
+    from treadgait_ros.problems.gait_settings import load_gait_settings
+    from treadgait_ros.settings import load_parameters
+
+    config = declare(node, "gait_config", "", "gait settings YAML (treadgait_gait); empty: config/gait.yaml")
+    gait = load_gait_settings(load_parameters(config, "treadgait_gait") if config else None)
+    limits = declare(node, "speed_limits", list(gait.speed_limits), limits_description, dynamic=dynamic)
+    return gait.with_overrides(speed_limits=speed_limits_value(limits))
+
+
 def declare(node, name: str, default, description: str, *, low=None, high=None, dynamic: bool = False):
     """Declare a parameter of node: its value. The descriptor carries the description, the
     admissible range [low, high] (numbers) and read_only unless `dynamic` (then the node's

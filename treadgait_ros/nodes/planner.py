@@ -58,13 +58,12 @@ from treadgait_ros.models.naming import speed_path, value_path
 from treadgait_ros.graph import (BELT_SPEED_TOPIC, DESCRIPTION_TOPIC, DIAGNOSTICS_TOPIC, GRF_BW_TOPICS,
                                  GRF_MARKERS_TOPIC, GRF_TOPICS, JOINT_STATES_TOPIC, SOLUTION_TOPIC, SOLVE_SERVICE, TF_STATIC_TOPIC,
                                  TF_TOPIC, TRAJECTORY_TOPIC)
-from treadgait_ros.nodes import declare
+from treadgait_ros.nodes import declare, declare_gait_settings, speed_limits_value
 from treadgait_ros.nodes.lifecycle import close, create, quiet_shutdown
 from treadgait_ros.nodes.live import declare_live_view
 from treadgait_ros.nodes.qos import LATCHED, STREAM
 from treadgait_ros.planning import GaitPlayback, GaitService, SolveWorker, speed_key
-from treadgait_ros.problems.gait_settings import load_gait_settings
-from treadgait_ros.settings import DATA_DIR, load_parameters
+from treadgait_ros.settings import DATA_DIR
 from treadgait_ros.visualization import belt_transform, body_transforms, model_to_urdf, tree_transforms
 from treadgait_ros.visualization.grf_arrows import COLORS, grf_arrow
 from treadgait_ros.visualization.urdf import BELT_JOINT, ROOT
@@ -90,16 +89,14 @@ class PlannerNode(Node):
 
     def __init__(self):
         super().__init__("planner")
-        gait_config = declare(self, "gait_config", "", "gait settings YAML (treadgait_gait); empty: config/gait.yaml")
         model_file = declare(self, "model_file", "", ".osim model (path or under treadgait_ros/data); empty: gait.yaml's")
         edits_file = declare(self, "model_edits", "", "model edits YAML (models.ModelEdits); empty: none")
-        gait = load_gait_settings(load_parameters(gait_config, "treadgait_gait") if gait_config else None)
+        gait = declare_gait_settings(self, "[lower, upper] m/s of admissible commands (run time: at once)",
+                                     dynamic=True)
         intervals = declare(self, "intervals", gait.intervals, "mesh intervals of a half cycle (run time: next solve)",
                             low=1, high=max_intervals(), dynamic=True)
         tolerance = declare(self, "tolerance", gait.tolerance, "IPOPT tolerance (run time: next solve)",
                             low=1e-12, high=1.0, dynamic=True)
-        limits = declare(self, "speed_limits", list(gait.speed_limits),
-                         "[lower, upper] m/s of admissible commands (run time: at once)", dynamic=True)
         cache_folder = declare(self, "cache_folder", "~/.cache/treadgait_ros/planner", "folder of cached solutions")
         self.settle = declare(self, "settle_time", 0.5, "s a new uncached command must hold (and be seen again) before its solve",
                               low=0.0, high=3600.0, dynamic=True)
@@ -109,7 +106,7 @@ class PlannerNode(Node):
         self.service_timeout = declare(self, "service_timeout", 600.0, "s a gait/solve call waits for its solve",
                                        low=1.0, high=86400.0, dynamic=True)
         warmup = declare(self, "warmup_speed", 0.0, "m/s solved (or read from the cache) and played at startup; 0: none")
-        settings = gait.with_overrides(intervals=intervals, tolerance=tolerance, speed_limits=self._limits(limits),
+        settings = gait.with_overrides(intervals=intervals, tolerance=tolerance,
                                        model_file=_model_file(model_file) if model_file else None)
         edits = ModelEdits.from_yaml(edits_file) if edits_file else None
         self.service = GaitService(settings, edits, cache_folder)
@@ -134,7 +131,6 @@ class PlannerNode(Node):
         self.grf_bw_pubs = {foot: self.create_publisher(Vector3Stamped, topic, STREAM)
                             for foot, topic in GRF_BW_TOPICS.items()}
         self.markers_pub = self.create_publisher(MarkerArray, GRF_MARKERS_TOPIC, STREAM)
-        self.body_weight = self.model.total_mass * -self.model.gravity[1]   # N
         self.diagnostics_pub = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, STREAM)
         self.create_publisher(String, DESCRIPTION_TOPIC, LATCHED).publish(String(data=model_to_urdf(self.model)))
         self._publish_static(self.create_publisher(TFMessage, TF_STATIC_TOPIC, LATCHED))
@@ -150,13 +146,6 @@ class PlannerNode(Node):
             self._warmup_timer = self.create_timer(0.0, lambda: self._warm_up(warmup))
 
     @staticmethod
-    def _limits(value) -> tuple[float, float]:
-        """speed_limits as a pair [m/s]; InputError naming the parameter otherwise."""
-        if len(value) != 2:
-            raise InputError(f"parameter 'speed_limits' must be [lower, upper] m/s, got {list(value)}")
-        return float(value[0]), float(value[1])
-
-    @staticmethod
     def _describe(service: GaitService) -> str:
         s = service.settings
         lo, hi = s.speed_limits
@@ -169,7 +158,7 @@ class PlannerNode(Node):
         try:
             overrides = {k: v for k, v in changes.items() if k != "speed_limits"}
             if "speed_limits" in changes:
-                overrides["speed_limits"] = self._limits(changes["speed_limits"])
+                overrides["speed_limits"] = speed_limits_value(changes["speed_limits"])
             service = self.service.with_settings(**overrides) if overrides else self.service
         except TreadgaitError as err:
             return SetParametersResult(successful=False, reason=str(err))
@@ -341,8 +330,9 @@ class PlannerNode(Node):
             msg.wrench.force = Vector3(x=float(force[0]), y=float(force[1]), z=float(force[2]))
             msg.wrench.torque = Vector3(x=float(torque[0]), y=float(torque[1]), z=float(torque[2]))
             self.grf_pubs[foot].publish(msg)
-            in_bw = Vector3Stamped(vector=Vector3(x=float(force[0]) / self.body_weight, y=float(force[1]) / self.body_weight,
-                                                  z=float(force[2]) / self.body_weight))
+            in_bw = Vector3Stamped(vector=Vector3(x=float(force[0]) / self.model.weight,
+                                                  y=float(force[1]) / self.model.weight,
+                                                  z=float(force[2]) / self.model.weight))
             in_bw.header.stamp, in_bw.header.frame_id = stamp, ROOT
             self.grf_bw_pubs[foot].publish(in_bw)
         self.markers_pub.publish(self._markers(sample, stamp))
@@ -353,7 +343,7 @@ class PlannerNode(Node):
         for i, (foot, (force, _)) in enumerate(sample.wrench.items()):
             marker = Marker(ns="grf", id=i, type=Marker.ARROW)
             marker.header.stamp, marker.header.frame_id = stamp, ROOT
-            arrow = grf_arrow(force, sample.cop[foot], self.body_weight, self.service.settings.grf_threshold)
+            arrow = grf_arrow(force, sample.cop[foot], self.model.weight, self.service.settings.grf_threshold)
             if arrow is None:
                 marker.action = Marker.DELETE
             else:

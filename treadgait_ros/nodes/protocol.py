@@ -19,13 +19,11 @@ from treadgait_msgs.msg import ProtocolStatus
 
 from treadgait_ros.errors import InputError
 from treadgait_ros.graph import BELT_SPEED_TOPIC, PROTOCOL_SERVICE_PREFIX, PROTOCOL_STATUS_TOPIC
-from treadgait_ros.nodes import declare, resolve_config_file
+from treadgait_ros.nodes import declare, declare_gait_settings, resolve_config_file
 from treadgait_ros.nodes.lifecycle import close, create, flush, spin_while
 from treadgait_ros.nodes.qos import STREAM
-from treadgait_ros.problems.gait_settings import load_gait_settings
 from treadgait_ros.protocols.clock import ProtocolClock, State
 from treadgait_ros.protocols.schedule import load_schedule
-from treadgait_ros.settings import load_parameters
 
 
 class ProtocolNode(Node):
@@ -36,14 +34,8 @@ class ProtocolNode(Node):
         schedule_file = declare(self, "schedule_file", "speeds_0.7_1.2_1.8.yaml",
                                         "schedule YAML: a path, or a file name under config/schedules")
         rate = declare(self, "publish_rate", 20.0, "Hz, rate of belt-speed commands and status", low=0.1, high=1000.0)
-        gait_config = declare(self, "gait_config", "", "gait settings YAML whose speed_limits the stages must meet "
-                              "(the planner's); empty: config/gait.yaml")
-        gait = load_gait_settings(load_parameters(gait_config, "treadgait_gait") if gait_config else None)
-        limits = declare(self, "speed_limits", list(gait.speed_limits),
-                         "[lower, upper] m/s every stage must meet; default: the gait settings' (the planner's)")
-        if len(limits) != 2:
-            raise InputError(f"parameter 'speed_limits' must be [lower, upper] m/s, got {list(limits)}")
-        limited = gait.with_overrides(speed_limits=(float(limits[0]), float(limits[1])))
+        limited = declare_gait_settings(
+            self, "[lower, upper] m/s every stage must meet; default: the gait settings' (the planner's)")
         self.autostart = declare(self, "autostart", True, "start the schedule by itself, else wait for start")
         self.start_delay = declare(self, "start_delay", 0.0, "s after launch before autostart (discovery)",
                                    low=0.0, high=3600.0)

@@ -25,14 +25,20 @@ from treadgait_ros.recording.typestore import bag_typestore
 class RecordedRun:
     """A recorded run: its namespace, each solution recomputed with its receive time [s],
     belt-speed commands and played vertical GRF per foot as [(t [s], value)], stage timing,
-    and the names of every topic the bag holds."""
+    and the bag's messages with the typestore that decodes them (read once, for the plots)."""
 
     namespace: str
     gaits: list[tuple[float, RecordedGait]]
     commands: list[tuple[float, float]]
     vertical_grf_bw: dict[str, list[tuple[float, float]]]
     stages: list[StageTiming]
-    topics: frozenset[str]
+    messages: list
+    store: object
+
+    @property
+    def topics(self) -> set[str]:
+        """The names of every topic the bag holds messages of."""
+        return {m.topic for m in self.messages}
 
 
 def suite_namespace(topics, namespace: str | None, bag: Path) -> str:
@@ -60,7 +66,7 @@ def read_run(bag: Path, service: GaitService, namespace: str | None = None) -> R
     if not any(m.topic == solution for m in messages):
         raise InputError(f"bag '{bag}': no {solution} message")
     t0 = min(m.log_time_ns for m in messages) * 1e-9
-    weight = service.model.total_mass * -service.model.gravity[1]
+    weight = service.model.weight
     gaits, commands, vertical = [], [], {foot: [] for foot in GRF_TOPICS}
     for m in messages:
         t = m.log_time_ns * 1e-9 - t0
@@ -74,7 +80,7 @@ def read_run(bag: Path, service: GaitService, namespace: str | None = None) -> R
         elif m.topic in grf:
             vertical[grf[m.topic]].append((t, store.deserialize_cdr(m.data, m.type_name).wrench.force.z / weight))
     return RecordedRun(ns, gaits, commands, vertical, stage_timing(commands, [(t, g.speed) for t, g in gaits]),
-                       frozenset(reader.topics))
+                       messages, store)
 
 
 def compare(gait: RecordedGait, rtol: float, atol: float) -> list[tuple[str, float, float | None, bool]]:

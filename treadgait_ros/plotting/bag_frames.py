@@ -51,10 +51,15 @@ def link_positions(transforms: dict[str, tuple[str, np.ndarray, np.ndarray]]) ->
     return {link: origin for link, (_, origin) in placed.items()}
 
 
-def _recording(bag: Path, namespace: str):
+def read_bag(bag: Path) -> tuple[list, object]:
+    """(messages, typestore) of a bag, read once."""
     reader = BagReader(bag)
     messages = reader.read_all()
-    store = bag_typestore(reader)
+    return messages, bag_typestore(reader)
+
+
+def _decode(messages, store, namespace: str, bag: Path):
+    """The tf, tf_static, markers and URDF messages of a namespace, times from the recording's start."""
     tf, tf_static, markers = (qualified(t, namespace) for t in (TF_TOPIC, TF_STATIC_TOPIC, GRF_MARKERS_TOPIC))
     wanted = {tf, tf_static, markers, qualified(DESCRIPTION_TOPIC, namespace)}
     start = min((m.log_time_ns for m in messages), default=0)
@@ -74,7 +79,7 @@ def bag_link_positions(bag: Path, times_s, namespace: str = "/") -> tuple[list[d
     """At each time [s since the recording's first message]: the link origins [m] in ROOT (the
     latest tf and every tf_static up to then) and the GRF arrows [(tail, head)] of the latest
     markers."""
-    return _positions(*_recording(Path(bag), namespace), times_s)
+    return _positions(*_decode(*read_bag(Path(bag)), namespace, Path(bag)), times_s)
 
 
 def _positions(decoded, tf: str, tf_static: str, markers: str, times_s) -> tuple[list[dict], list[list]]:
@@ -100,6 +105,11 @@ def _positions(decoded, tf: str, tf_static: str, markers: str, times_s) -> tuple
 
 
 def bag_frames_figure(bag: Path, path: Path, times_s=None, namespace: str = "/") -> Path:
+    """frames_figure of a bag read here."""
+    return frames_figure(*read_bag(Path(bag)), Path(bag), path, times_s, namespace)
+
+
+def frames_figure(messages, store, bag: Path, path: Path, times_s=None, namespace: str = "/") -> Path:
     """A side view (x forward, z up) of the model at `times_s` [s since the recording's first
     message] (default: 4 instants 0.25 s apart from 1 s into the recording): each body of the
     URDF (a link with geometry) joined to its parent body, GRF arrows in red."""
@@ -109,7 +119,7 @@ def bag_frames_figure(bag: Path, path: Path, times_s=None, namespace: str = "/")
     import matplotlib.pyplot as plt
 
     times = list(times_s) if times_s is not None else [1.0, 1.25, 1.5, 1.75]
-    recording = _recording(Path(bag), namespace)
+    recording = _decode(messages, store, namespace, bag)
     positions, arrows = _positions(*recording, times)
     decoded = recording[0]
     parents, bodies = {}, set()

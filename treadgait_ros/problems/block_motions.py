@@ -172,7 +172,7 @@ def _parse_motion(name: str, raw: dict | None, study: BlockStudy, intervals: int
 def resting_height(model, belt_velocity: float = 0.0) -> float:
     """Block centre height (block_ty, m) at which the contact carries the weight, level block
     (solved once per model and belt velocity: references and bounds all use it)."""
-    weight = model.total_mass * -model.gravity[1]
+    weight = model.weight
     idx = model.coordinate_names.index("block_ty")
     centre0 = float(model.contact_sphere_centres(np.zeros(model.nq))[1, 0])
     radius = model.spec.spheres[0].radius
@@ -262,7 +262,7 @@ def _problem(model, motion: BlockMotion, study: BlockStudy, kind: str) -> BlockP
     u = ocp.add_controls([control_path(a) for a in model.actuator_names], list(lo), list(hi))
     ocp.set_final_time(motion.duration)
     ocp.set_der(q, qd)
-    weight = model.total_mass * -model.gravity[1]
+    weight = model.weight
     residual = model.dynamics_residual(q, qd, ocp.der(qd), ca.SX(0, 1), u, study.belt_velocity)
     ocp.add_implicit_dynamics(residual / weight)
     force, point = model.contact_forces(q, qd, study.belt_velocity)
@@ -328,7 +328,7 @@ def solve_motion(model, motion: BlockMotion, study: BlockStudy, progress=None) -
                                   options, report("tracking"))
     pred = predictive_problem(model, motion, study)
     predicted = solve_transcription(pred.transcription, tracked, options, report("predictive"))
-    weight = model.total_mass * -model.gravity[1]
+    weight = model.weight
     track_grf = track.transcription.sample(tracked, track.grf)
     pred_grf = pred.transcription.sample(predicted, pred.grf)
     measures = block_measures(model, motion, tracked, predicted, pred_grf, weight)

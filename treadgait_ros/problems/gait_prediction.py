@@ -125,7 +125,7 @@ def stride_data(model, structure: GaitStructure, stride: Solution, outputs: dict
         grf={s: outputs[f"grf_{s}"] for s in SIDES},
         heel={s: outputs[f"heel_{s}"] for s in SIDES},
         com=outputs["com"], angles_deg=angles,
-        body_weight=model.total_mass * -model.gravity[1], belt_velocity=belt_velocity,
+        body_weight=model.weight, belt_velocity=belt_velocity,
     )
 
 

@@ -21,10 +21,6 @@ from treadgait_ros.visualization.urdf import ROOT
 JOINT_ANGLES = ("hip_flexion_r", "knee_angle_r", "ankle_angle_r")   # plotted, deg
 
 
-def _topic(name: str) -> str:
-    return qualified(name)
-
-
 def layout_json(model) -> str:
     """The layout for a model's suite as the JSON text Foxglove imports (Layouts > Import from file)."""
     import foxglove.layouts as fl
@@ -36,15 +32,15 @@ def layout_json(model) -> str:
             paths=[fl.PlotSeries(value=path, label=label, timestamp_method="receiveTime") for path, label in series],
             y_axis_label=y_label, show_legend=True, time_window_mode="sliding", following_view_width=5.0))
 
-    bw = {foot: _topic(topic) for foot, topic in GRF_BW_TOPICS.items()}
-    joints = _topic(JOINT_STATES_TOPIC)
+    bw = {foot: qualified(topic) for foot, topic in GRF_BW_TOPICS.items()}
+    joints = qualified(JOINT_STATES_TOPIC)
     three_d = fl.ThreeDeePanel(title="model on the belt", config=fl.ThreeDeeConfig(
         follow_tf=ROOT, follow_mode="follow-pose",
         layers={"model": fl.BaseRendererUrdfLayerSettings(layer_id="foxglove.Urdf", label="model", source_type="topic",
-                                                          topic=_topic(DESCRIPTION_TOPIC), visible=True),
+                                                          topic=qualified(DESCRIPTION_TOPIC), visible=True),
                 "grid": fl.BaseRendererGridLayerSettings(layer_id="foxglove.Grid", label="belt", frame_id=ROOT,
                                                          visible=True)},
-        topics={_topic(GRF_MARKERS_TOPIC): fl.BaseRendererRosMarkerTopicSettings(visible=True)}))
+        topics={qualified(GRF_MARKERS_TOPIC): fl.BaseRendererRosMarkerTopicSettings(visible=True)}))
     grf = fl.SplitContainer(direction="column", items=[
         fl.SplitItem(content=plot("vertical GRF", [(f"{bw['left']}.vector.z", "left"),
                                                    (f"{bw['right']}.vector.z", "right")], "body weights")),
@@ -52,18 +48,18 @@ def layout_json(model) -> str:
                                                                   (f"{bw['right']}.vector.x", "right")],
                                   "body weights")),
     ])
-    speeds = plot("belt speed", [(f"{_topic(BELT_SPEED_TOPIC)}.data", "command"),
-                                 (f"{_topic(PROTOCOL_STATUS_TOPIC)}.target_speed", "stage target"),
+    speeds = plot("belt speed", [(f"{qualified(BELT_SPEED_TOPIC)}.data", "command"),
+                                 (f"{qualified(PROTOCOL_STATUS_TOPIC)}.target_speed", "stage target"),
                                  (f"{joints}.velocity[{len(names)}].@negative", "gait playing")],
                   "m/s")
     angles = plot("right joint angles", [(f"{joints}.position[{names.index(name)}].@rad2deg", name)
                                          for name in JOINT_ANGLES], "deg")
     status = fl.SplitContainer(direction="column", items=[
         fl.SplitItem(content=fl.DiagnosticsSummaryPanel(title="planner", config=fl.DiagnosticsSummaryConfig(
-            topic_to_render=_topic(DIAGNOSTICS_TOPIC)))),
+            topic_to_render=qualified(DIAGNOSTICS_TOPIC)))),
         fl.SplitItem(content=fl.StateTransitionsPanel(title="protocol", config=fl.StateTransitionsConfig(paths=[
-            fl.StateTransitionsSeries(value=f"{_topic(PROTOCOL_STATUS_TOPIC)}.state", label="state"),
-            fl.StateTransitionsSeries(value=f"{_topic(PROTOCOL_STATUS_TOPIC)}.stage_index", label="stage")]))),
+            fl.StateTransitionsSeries(value=f"{qualified(PROTOCOL_STATUS_TOPIC)}.state", label="state"),
+            fl.StateTransitionsSeries(value=f"{qualified(PROTOCOL_STATUS_TOPIC)}.stage_index", label="stage")]))),
     ])
     layout = fl.Layout(content=fl.SplitContainer(direction="row", items=[
         fl.SplitItem(proportion=2, content=three_d),
