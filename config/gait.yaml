@@ -38,10 +38,14 @@ treadgait_gait:
       seed: 0                                          # the k-th perturbed start of a list draws from seed + k
       perturbation_deg: 3.0                            # rms of a perturbed start's offset of each joint angle from the reference
       limited_memory_iterations: 150                   # cap of a limited-memory descent; the exact polish starts from its last point
-      polish_mu_init: 1.0e-7                           # IPOPT's first barrier parameter of that polish: small keeps it in the basin
+      polish_mu_init: 1.0e-7                           # IPOPT's first barrier parameter of that polish (and of an exact descent
+                                                       # from a neighbour's optimum with its multipliers): small keeps it in the basin
                                                        # (1.2 m/s: 1e-4 -> 0.0363, 1e-6 -> 0.0162, 1e-7 -> 0.0137)
-      warm_starts: [guess_limited_memory]              # from a given guess (--guess, the planner's neighbour); the exact
-                                                       # descent from a neighbour's optimum left its basin (1.3 m/s from 1.2: 0.0371, 2x)
+      warm_starts: [guess]                             # from a given guess (--guess, the planner's neighbour): the exact descent
+                                                       # from the neighbour's optimum, time-scaled to the new speed, with its
+                                                       # multipliers and polish_mu_init. From 1.2 m/s (50 intervals, 2026-12-17):
+                                                       # 1.3 in 30 iterations, 0.7 in 119, 1.8 in 147, each at the cold optimum
+                                                       # (+0.002 %, 0.000 %, +0.15 %); guess_limited_memory took 150 + 31 at 1.3
       solve_frame: overground                          # tracking and starts are solved in this frame, the optimum moved into the
                                                        # requested one and polished there (one frame for both surfaces: one optimum)
     grf_threshold: 20.0                                # N, vertical GRF above which a foot is on the ground

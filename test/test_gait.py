@@ -140,7 +140,7 @@ def test_cli_predict_from_a_guess(tmp_path, runs):
                 "belt_speed_mps"):
         assert key in m, key
     assert m["converged"] and m["belt_speed_mps"] == 1.3
-    assert "[treadmill 1.3 m/s predictive guess_limited_memory: limited-memory] iteration" in proc.stderr
+    assert "[treadmill 1.3 m/s predictive guess: exact Hessian] iteration" in proc.stderr
     stride = read_sto(out / "stride.sto")
     assert "/jointset/hip_r/hip_flexion_r/value" in stride.columns
     assert stride.time[-1] == pytest.approx(2 * m["step_time_s"], rel=0.02)

@@ -157,3 +157,36 @@ def test_a_moved_guess_says_which_frame_it_is_in(coarse_gait):
     back = to_surface(again, model, structure, Surface("treadmill", COARSE_SPEED))
     np.testing.assert_allclose(back[forward], base.half[forward], atol=1e-12)
     assert back.meta["belt_velocity_mps"] == -COARSE_SPEED
+
+
+def test_a_guess_at_another_speed_is_time_scaled_so_the_stance_foot_moves_with_the_new_belt(coarse_gait):
+    """A treadmill optimum at v0 moved to v1: the same foot placement walked in v0/v1 of the
+    time, so the heel of a foot on the belt moves at the new belt velocity (no slip), the
+    average speed over the ground stays 0, accelerations scale by (v1/v0)^2, and the
+    multipliers travel with it."""
+    _, model, base = coarse_gait
+    structure = gait_structure(model)
+    v1 = COARSE_SPEED * 1.3
+    moved = to_surface(base.half, model, structure, Surface("treadmill", v1))
+    factor = COARSE_SPEED / v1
+    assert moved.duration == pytest.approx(base.half.duration * factor, rel=1e-12)
+    assert moved.meta["speed_mps"] == v1 and moved.meta["belt_velocity_mps"] == -v1
+    assert moved.multipliers and np.array_equal(moved.multipliers["lam_g"], base.half.multipliers["lam_g"])
+    for name in model.coordinate_names:
+        np.testing.assert_array_equal(moved[value_path(model, name)], base.half[value_path(model, name)])
+    accelerations = [n for n in base.half.derivatives]
+    assert accelerations
+    for n in accelerations:
+        np.testing.assert_allclose(moved.derivatives[n], base.half.derivatives[n] / factor**2, rtol=1e-12)
+    heels = {}
+    for guess in (base.half, moved):
+        q = np.array([guess[value_path(model, c)] for c in model.coordinate_names])
+        centres = np.asarray(model.contact_sphere_centres.map(guess.time.size)(q))
+        heel = centres[0].reshape(guess.time.size, model.n_contacts)[:, structure.heel_contacts["r"]]
+        heels[id(guess)] = np.gradient(heel, guess.time)
+    # the right heel on the belt in the base optimum (moving backwards with it) ...
+    on_belt = np.abs(heels[id(base.half)] + COARSE_SPEED) < 0.05 * COARSE_SPEED
+    assert on_belt.sum() >= 3
+    # ... moves with the new belt in the moved guess
+    np.testing.assert_allclose(heels[id(moved)][on_belt], heels[id(base.half)][on_belt] / factor, rtol=1e-9)
+    assert np.all(np.abs(heels[id(moved)][on_belt] + v1) < 0.05 * v1)

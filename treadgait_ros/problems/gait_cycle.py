@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from treadgait_ros.collocation import Solution
+from treadgait_ros.collocation.solution import der_name
 from treadgait_ros.io.sto import StoTable
 from treadgait_ros.problems.gait_structure import GaitStructure
 from treadgait_ros.models.naming import activation_path, control_path, coordinate_kinds, speed_path, value_path
@@ -64,6 +65,23 @@ def change_frame(solution: Solution, model, structure: GaitStructure, velocity: 
     speed = speed_path(model, structure.forward_coordinate)
     out.states[value] = solution.states[value] + velocity * (solution.time - solution.time[0])
     out.states[speed] = solution.states[speed] + velocity
+    return out
+
+
+def time_scaled(solution: Solution, model, factor: float) -> Solution:
+    """The same path walked in `factor` times the time (factor < 1: faster): every series at
+    time t moves to factor * t, coordinate speeds divide by factor, each implicit derivative by
+    factor times its state's scale. Positions, and so foot placement and step length, are kept:
+    the guess of a neighbouring speed v1 from a gait at v0 is time_scaled(gait, model, v0 / v1)
+    (overground: average speed v1; on a belt: the stance foot moves with the belt at v1)."""
+    out = solution.interpolate(solution.time)
+    out.time = solution.time[0] + factor * (solution.time - solution.time[0])
+    speeds = {speed_path(model, c) for c in model.coordinate_names}
+    for name in speeds & set(out.states):
+        out.states[name] = solution.states[name] / factor
+    for name, values in solution.derivatives.items():
+        state_scale = next((1.0 / factor for s in speeds if der_name(s) == name), 1.0)
+        out.derivatives[name] = values * state_scale / factor
     return out
 
 

@@ -19,7 +19,7 @@ from treadgait_ros.errors import TreadgaitError
 from treadgait_ros.metrics.gait import GAIT_MEASURES, StrideData, gait_measures
 from treadgait_ros.metrics.gait_cycle import ANGLES, curve_rmse
 from treadgait_ros.problems.active_bounds import active_bounds
-from treadgait_ros.problems.gait_cycle import change_frame, full_stride, perturbed, reference_guess
+from treadgait_ros.problems.gait_cycle import change_frame, full_stride, perturbed, reference_guess, time_scaled
 from treadgait_ros.problems.gait_problem import predictive_problem, tracking_problem
 from treadgait_ros.problems.surface import ProblemKind, Surface, SurfaceKind
 from treadgait_ros.problems.gait_settings import GaitSettings
@@ -62,19 +62,27 @@ def half_cycle(solution: Solution) -> Solution:
 
 
 def to_surface(guess: Solution, model, structure: GaitStructure, surface: Surface) -> Solution:
-    """A guess moved into the frame of `surface` (from the belt velocity it was solved at,
-    meta 'belt_velocity_mps', 0 when absent); its meta then names `surface`.
+    """A guess moved onto `surface` (from the speed and belt velocity it was solved at, meta
+    'speed_mps' and 'belt_velocity_mps'; belt velocity 0 when absent); its meta then names
+    `surface`.
 
-    Its multipliers are kept only when it was solved at this very speed (a change of frame
-    leaves an optimum optimal, so IPOPT may restart from its primal-dual point); at another
-    speed they would hold IPOPT near the old point (seen: 1500 iterations from 1.2 to 1.3 m/s
-    with them, 49 without), so only its values guess."""
+    A guess solved at another walking speed v0 is first time-scaled to surface.speed v1
+    (gait_cycle.time_scaled, factor v0 / v1: same foot placement, on a belt the stance foot
+    moving with the new belt), then its frame changed. At 50 intervals, 1.2 -> 1.3 m/s, the
+    exact descent from the scaled optimum took 30 iterations to the cold optimum (0.0155648
+    against 0.0155645), where the unscaled optimum's took 129; unscaled, on a belt the stance
+    foot slips at the new speed (infeasibility 4.9 at the first iterate). The multipliers
+    travel with it (the scaled point is near the new optimum)."""
     guess = half_cycle(guess)
     old = float(guess.meta.get("belt_velocity_mps", 0.0))
+    v0 = guess.meta.get("speed_mps")
+    moved = guess.interpolate(guess.time)
+    if v0 is not None and float(v0) > 0 and float(v0) != surface.speed:
+        factor = float(v0) / surface.speed
+        moved, old = time_scaled(guess, model, factor), old / factor
     shift = surface.belt_velocity - old
-    moved = change_frame(guess, model, structure, shift) if shift else guess.interpolate(guess.time)
-    if guess.meta.get("speed_mps") != surface.speed:
-        moved.multipliers = {}
+    if shift:
+        moved = change_frame(moved, model, structure, shift)
     moved.meta.update({"surface": surface.kind, "speed_mps": surface.speed,
                        "belt_velocity_mps": surface.belt_velocity})
     return moved

@@ -37,7 +37,7 @@ class GaitSettings:
     speed_bound: float
     grf_threshold: float
     starts: tuple[str, ...] = ("reference_limited_memory",)
-    warm_starts: tuple[str, ...] = ("guess_limited_memory",)
+    warm_starts: tuple[str, ...] = ("guess",)
     solve_frame: SurfaceKind = SurfaceKind.OVERGROUND
     limited_memory_iterations: int = 150
     seed: int = 0

@@ -101,16 +101,19 @@ def descend(problem, surface, start: Solution, name: str, options: SolverOptions
     limited-memory phase stops after limited_memory_iterations; the exact phase starts from
     its primal-dual point whether or not it converged (at 1.8 m/s, 50 intervals: from an
     iterate stopped at 1500 iterations, 20 exact iterations to 0.0346 with its multipliers,
-    105 to 0.0567 without), with the barrier parameter at polish_mu_init. At 1.2 m/s, 50
+    105 to 0.0567 without), with the barrier parameter at polish_mu_init, as is every exact
+    phase that starts from a primal-dual point of this NLP (a neighbour's time-scaled optimum
+    with its multipliers: gait_prediction.to_surface). At 1.2 m/s, 50
     intervals, from one limited-memory point (2026-12-16), the polish reached 0.0363 with
     mu_init 1e-4, 0.01621 with 1e-6 (74 iterations), 0.01370 with 1e-7 (160) and 0.01371 with
     1e-8 (272): a small barrier keeps the descent in the limited-memory phase's basin."""
     outcome = StartOutcome(name, start, [])
-    exact = options
     if name.endswith(LIMITED_MEMORY_SUFFIX):
         lm = replace(options, max_iter=int(limited_memory_iterations),
                      extra={**options.extra, **LIMITED_MEMORY})
         outcome.run_phase("limited-memory", problem, surface, start, lm, report)
+    exact = options
+    if problem.transcription.warm_multipliers(outcome.solution) is not None:
         exact = replace(options, extra={**options.extra, "mu_init": float(polish_mu_init)})
     outcome.run_phase("exact Hessian", problem, surface, outcome.solution, exact, report)
     return outcome
