@@ -12,6 +12,12 @@ treadgait_gait:
     speed_limits: [0.5, 2.0]                           # admissible walking / belt speeds
     step_time_bounds: [0.25, 0.8]                      # half-cycle duration of a prediction (s); config/study.yaml has the paper's
     effort_exponent: 3
+    cost:                                              # predictive objective: weight x integral over the half cycle / distance (m)
+      effort: 1.0                                      # sum |excitation|^3 + |lumbar control|^3 (Moco's 2D example, the paper)
+      joint_acceleration: 0.0                          # sum of squared accelerations, (rad/s^2)^2 (Falisse et al. 2019 use one)
+      activation_rate: 0.0                             # sum of squared activation rates, 1/s^2
+      metabolic_energy: 0.0                            # muscles' metabolic rate per body mass, W/kg: Bhargava et al. 2004
+                                                       # (J Biomech 37:81), smoothed as OpenSim's (models/metabolics.py)
     tracking:
       coordinate_weight: 10.0                          # per rad^2 (m^2) s
       activation_weight: 1.0                           # per activation^2 s

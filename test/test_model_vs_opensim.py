@@ -66,6 +66,17 @@ def test_gait_muscle_forces_and_activation(gait_report):
     assert gait_report["activation_rate"]["max_rel"] < 1e-9
 
 
+def test_gait_metabolic_rates_match_opensims_smoothed_bhargava(gait_report):
+    """Per muscle, W, against Bhargava2004SmoothedMuscleMetabolics (use_smoothing): equal
+    where the two models are the same function; within 2 W where our smoothed path lengths or
+    our smooth maintenance-heat corners differ from OpenSim's kinks."""
+    err = gait_report["metabolic_rate_far_from_switch_and_corner"]
+    assert err["count"] > 2000
+    assert err["max_rel"] < 1e-6 and err["max_abs"] < 1e-4
+    assert gait_report["metabolic_rate"]["count"] == 200 * 18
+    assert gait_report["metabolic_rate"]["max_abs"] < 2.0
+
+
 def test_gait_errors_at_switches_are_bounded_and_confined():
     """States placed at and around every conditional-point switch (OpenSim's length jumps
     there, by 0.36 mm for the gastrocnemius): the length is off by at most half the jump,

@@ -7,7 +7,7 @@ import casadi as ca
 import numpy as np
 
 from treadgait_ros.errors import InputError
-from treadgait_ros.models import contact, muscle, paths
+from treadgait_ros.models import contact, metabolics, muscle, paths
 from treadgait_ros.models.edits import ModelEdits
 from treadgait_ros.models.multibody import Multibody
 from treadgait_ros.models.osim_reader import read_osim
@@ -131,6 +131,13 @@ class Model:
         self.muscle_forces = fn("muscle_forces", [a, q, qd], [forces], ["a", "q", "qd"],
                                 ["tendon_force"])
         self.activation_rate = fn("activation_rate", [e, a], [rates], ["e", "a"], ["adot"])
+        fibers = ca.vertcat(*[muscle.fiber_kinematics(m, lengths[i], speeds[i])[0]
+                              for i, m in enumerate(spec.muscles)]) if spec.muscles else ca.SX(0, 1)
+        self.normalized_fiber_lengths = fn("normalized_fiber_lengths", [q], [fibers], ["q"], ["lm_norm"])
+        energy = ca.vertcat(*[metabolics.metabolic_rate_expr(m, e[i], a[i], lengths[i], speeds[i])
+                              for i, m in enumerate(spec.muscles)]) if spec.muscles else ca.SX(0, 1)
+        self.metabolic_rates = fn("metabolic_rates", [e, a, q, qd], [energy], ["e", "a", "q", "qd"],
+                                  ["edot"])
         self.muscle_generalized_forces = fn("muscle_generalized_forces", [a, q, qd],
                                             [tau_muscles], ["a", "q", "qd"], ["tau"])
 

@@ -44,19 +44,35 @@ def force_velocity(vm_norm):
     return D1 * ca.log(t + ca.sqrt(t ** 2 + 1.0)) + D4
 
 
-def tendon_force_expr(m: MuscleSpec, activation, mt_length, mt_speed):
-    """Tendon force [N] of a rigid-tendon muscle at muscle-tendon length [m] and
-    lengthening speed [m/s]."""
+def fiber_kinematics(m: MuscleSpec, mt_length, mt_speed):
+    """(normalized fiber length, cos of the pennation angle, fiber lengthening speed [m/s],
+    normalized fiber speed [max contraction velocities]) of a rigid-tendon muscle at
+    muscle-tendon length [m] and lengthening speed [m/s]."""
     width = m.optimal_fiber_length * np.sin(m.pennation_angle_at_optimal)
     along = mt_length - m.tendon_slack_length
     lm = ca.sqrt(along ** 2 + width ** 2)
     cos_alpha = along / lm
     lm_norm = lm / m.optimal_fiber_length
-    vm_norm = mt_speed * cos_alpha / (m.max_contraction_velocity * m.optimal_fiber_length)
+    vm = mt_speed * cos_alpha
+    vm_norm = vm / (m.max_contraction_velocity * m.optimal_fiber_length)
+    return lm_norm, cos_alpha, vm, vm_norm
+
+
+def normalized_fiber_forces(m: MuscleSpec, activation, lm_norm, vm_norm):
+    """(active a fL fV, passive fPE) fiber forces along the fiber, in max isometric forces
+    (the damping force, damping vMn, is in neither)."""
     passive = 0 if m.ignore_passive_fiber_force else passive_force_length(
         lm_norm, m.passive_fiber_strain_at_one_norm_force)
-    norm_fiber_force = (activation * active_force_length(lm_norm, m.active_force_width_scale)
-                        * force_velocity(vm_norm) + passive + m.fiber_damping * vm_norm)
+    active = activation * active_force_length(lm_norm, m.active_force_width_scale) * force_velocity(vm_norm)
+    return active, passive
+
+
+def tendon_force_expr(m: MuscleSpec, activation, mt_length, mt_speed):
+    """Tendon force [N] of a rigid-tendon muscle at muscle-tendon length [m] and
+    lengthening speed [m/s]."""
+    lm_norm, cos_alpha, _, vm_norm = fiber_kinematics(m, mt_length, mt_speed)
+    active, passive = normalized_fiber_forces(m, activation, lm_norm, vm_norm)
+    norm_fiber_force = active + passive + m.fiber_damping * vm_norm
     return m.max_isometric_force * norm_fiber_force * cos_alpha
 
 

@@ -6,7 +6,9 @@ max(|OpenSim|, 1e-3 * max |OpenSim| over the batch) elementwise, so that entries
 reported apart for (state, muscle) pairs near / away from conditional-point switches
 (nearer than paths.FAR_WIDTHS ramp widths).  `contact_force_moving_belt` compares our force
 with a belt moving at v_b to OpenSim's fixed-ground force at sphere velocities shifted by
--v_b along x (Galilean invariance).
+-v_b along x (Galilean invariance). `metabolic_rate` is also reported away from both the
+switches and the kinks of OpenSim's piecewise-linear maintenance-heat curve (nearer than
+CORNER_WIDTH in normalized fiber length), where ours has smooth corners.
 """
 from __future__ import annotations
 
@@ -23,11 +25,13 @@ from treadgait_ros.oracle.runner import REPO, run_opensim
 
 SETTINGS_FILE = REPO / "config" / "model_check.yaml"
 QUANTITIES = ("generalized_forces", "muscle_tendon_length", "muscle_tendon_velocity",
-              "moment_arm", "muscle_force", "activation_rate", "contact_force",
+              "moment_arm", "muscle_force", "activation_rate", "metabolic_rate", "contact_force",
               "contact_torque", "com_position", "com_velocity")
 MUSCLE_QUANTITIES = ("muscle_tendon_length", "muscle_tendon_velocity", "moment_arm",
-                     "muscle_force")
+                     "muscle_force", "metabolic_rate")
 REL_FLOOR = 1e-3
+METABOLIC_CORNERS = (0.5, 1.0, 1.5)   # normalized fiber lengths of the maintenance heat's kinks
+CORNER_WIDTH = 0.03
 
 
 def load_settings(path: str | Path = SETTINGS_FILE) -> dict:
@@ -89,6 +93,7 @@ def evaluate(model: Model, s: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
            "muscle_tendon_velocity": np.array(model.muscle_tendon_velocities.map(n)(q, qd)).T,
            "muscle_force": np.array(model.muscle_forces.map(n)(a, q, qd)).T,
            "activation_rate": np.array(model.activation_rate.map(n)(e, a)).T,
+           "metabolic_rate": np.array(model.metabolic_rates.map(n)(e, a, q, qd)).T,
            "com_position": np.array(model.com_position.map(n)(q)).T,
            "com_velocity": np.array(model.com_velocity.map(n)(q, qd)).T}
     out["moment_arm"] = np.stack([np.array(model.moment_arms(s["q"][k])) for k in range(n)]) \
@@ -150,4 +155,10 @@ def compare(model: Model, model_path: str | Path, n: int, seed: int,
         mask = near if name != "moment_arm" else np.repeat(near[:, :, None], model.nq, axis=2)
         report[f"{name}_near_switch"] = _errors(ours[name], ref[name], mask)
         report[f"{name}_far_from_switch"] = _errors(ours[name], ref[name], ~mask)
+    # our maintenance heat's fiber-length dependence has smooth corners where OpenSim's is
+    # piecewise linear
+    lm_norm = np.array(model.normalized_fiber_lengths.map(n)(s["q"].T)).T
+    corner = np.min(np.abs(lm_norm[..., None] - np.array(METABOLIC_CORNERS)), axis=-1) < CORNER_WIDTH
+    report["metabolic_rate_far_from_switch_and_corner"] = _errors(
+        ours["metabolic_rate"], ref["metabolic_rate"], ~near & ~corner)
     return {"states": n, "quantities": report}

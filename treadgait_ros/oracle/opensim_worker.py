@@ -11,8 +11,10 @@ RESULT.npz holds one array per computed quantity (same orders; contacts in
 `settings["contact_names"]`), and `error` (a string) if something failed.
 Quantities: generalized_forces (gravity only, all forces off), muscle_tendon_length,
 muscle_tendon_velocity, moment_arm (N, muscles, coordinates), muscle_force (tendon force),
-activation_rate, contact_force and contact_torque on the sphere's body (N, contacts, 3;
-torque about the body origin, ground frame), com_position, com_velocity, total_mass,
+activation_rate, metabolic_rate (W, Bhargava2004SmoothedMuscleMetabolics with use_smoothing;
+with it metabolic_parts: its activation, maintenance, shortening and work rates, N x muscles
+x 4), contact_force and contact_torque on the sphere's body (N, contacts, 3; torque about the
+body origin, ground frame), com_position, com_velocity, total_mass,
 inverse_dynamics_seconds (mean wall time of one InverseDynamicsSolver.solve).
 """
 import json
@@ -82,13 +84,26 @@ def run(settings, arrays):
     osim.Logger.removeFileSink()  # else opensim.log lands beside the model (OpenSim loads from its folder)
     model = osim.Model(settings["model"])
     _apply_edits(model, settings.get("edits", {}))
+    wanted = set(settings["quantities"])
+    metabolics = []
+    if "metabolic_rate" in wanted:
+        # one smoothed Bhargava 2004 probe per muscle, basal rate off: each one's total is its
+        # muscle's rate
+        by_name = _muscles(model)
+        for name in settings["muscle_names"]:
+            probe = osim.Bhargava2004SmoothedMuscleMetabolics()
+            probe.setName(f"metabolics_{name}")
+            probe.set_use_smoothing(True)
+            probe.set_basal_coefficient(0.0)
+            probe.addMuscle(name, by_name[name])
+            model.addComponent(probe)
+            metabolics.append(probe)
     state = model.initSystem()
     cset = model.getCoordinateSet()
     coords = [cset.get(name) for name in settings["coordinate_names"]]
     by_name = _muscles(model)
     muscles = [by_name[name] for name in settings["muscle_names"]]
     contacts = _contacts(model, settings["contact_names"])
-    wanted = set(settings["quantities"])
     q, qd, qdd = arrays["q"], arrays["qd"], arrays["qdd"]
     n, nq, nm, nc = len(q), len(coords), len(muscles), len(contacts)
     uidx = _u_index(model, state, coords)
@@ -122,11 +137,15 @@ def run(settings, arrays):
                 (time.perf_counter() - start) / (repeats * n))
 
     names = ["muscle_tendon_length", "muscle_tendon_velocity", "moment_arm", "muscle_force",
-             "activation_rate", "contact_force", "contact_torque", "com_position", "com_velocity"]
+             "activation_rate", "metabolic_rate", "contact_force", "contact_torque", "com_position",
+             "com_velocity"]
+    needs_controls = bool(wanted & {"activation_rate", "metabolic_rate"}) and nm
     if wanted & set(names):
         res = {"muscle_tendon_length": np.zeros((n, nm)), "muscle_tendon_velocity": np.zeros((n, nm)),
                "moment_arm": np.zeros((n, nm, nq)), "muscle_force": np.zeros((n, nm)),
-               "activation_rate": np.zeros((n, nm)), "contact_force": np.zeros((n, nc, 3)),
+               "activation_rate": np.zeros((n, nm)), "metabolic_rate": np.zeros((n, nm)),
+               "metabolic_parts": np.zeros((n, nm, 4)),
+               "contact_force": np.zeros((n, nc, 3)),
                "contact_torque": np.zeros((n, nc, 3)), "com_position": np.zeros((n, 3)),
                "com_velocity": np.zeros((n, 3))}
         for k in range(n):
@@ -134,7 +153,7 @@ def run(settings, arrays):
             for j, m in enumerate(muscles):
                 m.setActivation(state, float(arrays["a"][k, j]))
             model.realizeVelocity(state)
-            if "activation_rate" in wanted and nm:
+            if needs_controls:
                 controls = model.updControls(state)
                 for j, m in enumerate(muscles):
                     m.setControls(osim.Vector(1, float(arrays["e"][k, j])), controls)
@@ -144,6 +163,12 @@ def run(settings, arrays):
                 res["muscle_tendon_length"][k, j] = m.getLength(state)
                 res["muscle_tendon_velocity"][k, j] = m.getLengtheningSpeed(state)
                 res["muscle_force"][k, j] = m.getTendonForce(state)
+                if metabolics:
+                    probe = metabolics[j]
+                    res["metabolic_rate"][k, j] = probe.getTotalMetabolicRate(state)
+                    res["metabolic_parts"][k, j] = [
+                        probe.getTotalActivationRate(state), probe.getTotalMaintenanceRate(state),
+                        probe.getTotalShorteningRate(state), probe.getTotalMechanicalWorkRate(state)]
                 if "moment_arm" in wanted:
                     for i, c in enumerate(coords):
                         res["moment_arm"][k, j, i] = m.computeMomentArm(state, c)
@@ -161,6 +186,8 @@ def run(settings, arrays):
                     res["activation_rate"][k, j] = m.getStateVariableDerivativeValue(
                         state, "activation")
         out.update({key: res[key] for key in names if key in wanted})
+        if metabolics:
+            out["metabolic_parts"] = res["metabolic_parts"]
         out["total_mass"] = np.array(model.getTotalMass(state))
 
     if "contact_qd" in arrays and nc:

@@ -25,7 +25,8 @@ from treadgait_ros.problems.surface import ProblemKind, Surface, SurfaceKind
 from treadgait_ros.problems.gait_settings import GaitSettings
 from treadgait_ros.problems.gait_strategy import choose, converged, descend, origin
 from treadgait_ros.problems.gait_structure import SIDES, GaitStructure, gait_structure
-from treadgait_ros.models.naming import speed_path, value_path
+from treadgait_ros.models.metabolics import basal_rate
+from treadgait_ros.models.naming import activation_path, control_path, speed_path, value_path
 
 JOINT_ANGLES = ("hip_flexion", "knee_angle", "ankle_angle")
 
@@ -137,6 +138,19 @@ def stride_data(model, structure: GaitStructure, stride: Solution, outputs: dict
     )
 
 
+def metabolic_cost_of_transport(model, half: Solution, speed: float) -> float:
+    """Gross metabolic cost of transport [J/(kg m)] of a half cycle walked at `speed` [m/s]
+    relative to its surface: the muscles' metabolic energy (models/metabolics.py, trapezoids on
+    the solution's points) plus the basal rate, per body mass and distance."""
+    n = half.time.size
+    q = np.array([half[value_path(model, c)] for c in model.coordinate_names])
+    qd = np.array([half[speed_path(model, c)] for c in model.coordinate_names])
+    a = np.array([half[activation_path(m)] for m in model.muscle_names])
+    e = np.array([half[control_path(m)] for m in model.muscle_names])
+    rate = np.asarray(model.metabolic_rates.map(n)(e, a, q, qd)).sum(axis=0) + basal_rate(model.total_mass)
+    return float(np.trapezoid(rate, half.time) / (model.total_mass * speed * half.duration))
+
+
 def measure(model, settings: GaitSettings, half: Solution, surface: Surface) -> tuple[Solution, dict, dict]:
     """(full stride, its outputs, measures) of a half-cycle solution."""
     structure = gait_structure(model)
@@ -158,6 +172,7 @@ def measure(model, settings: GaitSettings, half: Solution, surface: Surface) -> 
         "walking_speed_mps": surface.speed, "surface": surface.kind,
         "intervals": int(half.meta.get("intervals", settings.intervals)),
         "active_bounds": active_bounds(model, settings, half, half.meta.get("kind", "predictive") != "tracking"),
+        "metabolic_cot_j_per_kg_m": metabolic_cost_of_transport(model, half, surface.speed),
     })
     return stride, outputs, measures
 

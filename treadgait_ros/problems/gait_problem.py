@@ -162,8 +162,9 @@ def tracking_problem(model, settings: GaitSettings, surface_kind: str, reference
 
 
 def predictive_problem(model, settings: GaitSettings, surface_kind: str) -> GaitProblem:
-    """Least integral of sum |controls|^p per distance walked on the surface, at the
-    surface's speed; free half-cycle duration."""
+    """Least weighted sum of the cost terms of settings.cost_weights (gait_settings.COST_TERMS),
+    each integrated over the half cycle per distance walked on the surface, at the surface's
+    speed; free half-cycle duration."""
     ocp, structure, (q, qd, a, e, u, speed) = _build(model, settings, surface_kind, ProblemKind.PREDICTIVE)
     lo, hi = settings.step_time_bounds
     ocp.set_final_time(lower=lo, upper=hi, guess=0.5 * (lo + hi))
@@ -176,6 +177,12 @@ def predictive_problem(model, settings: GaitSettings, surface_kind: str) -> Gait
     # every iterate, so the cost is smooth on the whole search space.
     distance = speed * ocp.tf
     p = settings.effort_exponent
-    effort = ocp.integral(ca.sum1(ca.fabs(e) ** p) + ca.sum1(ca.fabs(u) ** p), "effort")
-    ocp.add_cost(effort / distance, "effort per distance")
+    terms = {"effort": lambda: ca.sum1(ca.fabs(e) ** p) + ca.sum1(ca.fabs(u) ** p),
+             "joint_acceleration": lambda: ca.sumsqr(ocp.der(qd)),
+             "activation_rate": lambda: ca.sumsqr(model.activation_rate(e, a)),
+             "metabolic_energy": lambda: ca.sum1(model.metabolic_rates(e, a, q, qd)) / model.total_mass}
+    for term, weight in settings.cost_weights.items():
+        if weight:
+            integral = ocp.integral(terms[term](), term)
+            ocp.add_cost((integral if weight == 1.0 else weight * integral) / distance, f"{term} per distance")
     return _problem(settings, surface_kind, ProblemKind.PREDICTIVE, ocp, structure)

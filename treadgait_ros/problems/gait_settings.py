@@ -1,7 +1,7 @@
 """Settings of the gait problems (config/gait.yaml), parsed and checked once."""
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -11,6 +11,14 @@ from treadgait_ros.errors import InputError
 from treadgait_ros.problems.gait_strategy import COLD_ORIGINS, check_starts
 from treadgait_ros.problems.surface import SurfaceKind
 from treadgait_ros.settings import DATA_DIR, default_parameters
+
+
+# terms of the predictive objective (config/gait.yaml `cost`), each integrated over the half
+# cycle and divided by the distance walked: effort = sum |excitation|^p + |lumbar control|^p;
+# joint_acceleration = sum of squared generalized accelerations, (rad/s^2)^2 and (m/s^2)^2;
+# activation_rate = sum of squared muscle activation rates, 1/s^2; metabolic_energy = the
+# muscles' metabolic energy rate (models/metabolics.py, Bhargava et al. 2004) per body mass, W/kg
+COST_TERMS = ("effort", "joint_acceleration", "activation_rate", "metabolic_energy")
 
 
 @dataclass(frozen=True)
@@ -43,6 +51,7 @@ class GaitSettings:
     seed: int = 0
     polish_mu_init: float = 1e-7
     perturbation_deg: float = 3.0
+    cost_weights: dict = field(default_factory=lambda: {"effort": 1.0})
 
     def with_overrides(self, **changes) -> GaitSettings:
         """A copy with some fields changed, checked again."""
@@ -72,6 +81,13 @@ class GaitSettings:
         if not (np.isfinite(self.polish_mu_init) and 0 < self.polish_mu_init < 1):
             raise InputError(f"strategy.polish_mu_init must be in (0, 1), got {self.polish_mu_init!r}")
         object.__setattr__(self, "solve_frame", SurfaceKind.parse(self.solve_frame, "strategy.solve_frame"))
+        for term, weight in self.cost_weights.items():
+            if term not in COST_TERMS:
+                raise InputError(f"cost: unknown term {term!r}; known: {', '.join(COST_TERMS)}")
+            if not (np.isfinite(weight) and weight >= 0):
+                raise InputError(f"cost.{term} must be a non-negative weight, got {weight!r}")
+        if not any(self.cost_weights.values()):
+            raise InputError(f"cost: at least one weight must be positive, got {self.cost_weights}")
         lo, hi = self.step_time_bounds
         if not (0 < lo < hi):
             raise InputError(f"step_time_bounds must satisfy 0 < lower < upper, got {self.step_time_bounds}")
@@ -129,6 +145,7 @@ def load_gait_settings(params: dict | None = None) -> GaitSettings:
             seed=int(params["strategy"]["seed"]),
             polish_mu_init=float(params["strategy"]["polish_mu_init"]),
             perturbation_deg=float(params["strategy"]["perturbation_deg"]),
+            cost_weights={str(k): float(v) for k, v in params["cost"].items()},
         )
     except KeyError as err:
         raise InputError(f"gait settings lack {err}") from None
