@@ -9,7 +9,8 @@ this venv), started from nothing: model load, builds, tracking guess, prediction
 files. Prints, for each: wall time, peak resident memory of the process (getrusage of the
 child), IPOPT iterations of tracking and prediction, solver builds, objective and step; then
 the ratios baseline / ours. Then a warm re-solve of ours at --warm-speed from our cold result
-(`--guess`), as a fraction of our cold wall time.
+(`--guess`), as a fraction of our cold wall time (whole processes, and builds plus solves: what a
+running planner pays), and its objective against a cold prediction at --warm-speed.
 """
 from __future__ import annotations
 
@@ -74,6 +75,8 @@ def main() -> None:
     results = {"ours": run_predict(REPO, work / "ours", args.speed, args.intervals)}
     results["ours_warm"] = run_predict(REPO, work / "ours_warm", args.warm_speed, args.intervals,
                                        guess=work / "ours" / "half_cycle.json")
+    results["ours_cold_at_warm_speed"] = run_predict(REPO, work / "ours_cold_warm_speed", args.warm_speed,
+                                                     args.intervals)
     if not args.skip_baseline:
         results["baseline"] = run_predict(args.baseline.resolve(), work / "baseline", args.speed,
                                           args.intervals)
@@ -82,8 +85,14 @@ def main() -> None:
     print(f"{'':>22} {'wall s':>8} {'RSS MB':>8} {'track':>6} {'pred':>6} {'build':>7} {'objective':>10} {'step s':>7}")
     for name, m in results.items():
         print(row(name, m))
-    ours = results["ours"]
-    print(f"warm {args.warm_speed} m/s / cold: {results['ours_warm']['wall_s'] / ours['wall_s']:.3f}")
+    ours, warm, other = results["ours"], results["ours_warm"], results["ours_cold_at_warm_speed"]
+
+    def solving(m):
+        return m.get("solver_build_s", 0.0) + m.get("solve_time_s", 0.0)
+
+    print(f"warm {args.warm_speed} m/s / cold {args.speed} m/s: process wall {warm['wall_s'] / ours['wall_s']:.3f}, "
+          f"builds + solves {solving(warm) / solving(ours):.3f} ({solving(warm):.1f} s / {solving(ours):.1f} s)")
+    print(f"warm / cold objective at {args.warm_speed} m/s: {warm['objective'] / other['objective']:.6f}")
     if "baseline" in results:
         base = results["baseline"]
         print(f"baseline / ours: wall {base['wall_s'] / ours['wall_s']:.2f}, "
