@@ -27,12 +27,20 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 
 
+def intervals_flag(source: Path) -> str:
+    """The mesh option of the predict in `source`: `--intervals`, or `--mesh` before 2026-12-16."""
+    env = dict(os.environ, PYTHONPATH=str(source))
+    usage = subprocess.run([sys.executable, "-m", "treadgait_ros.cli.main", "predict", "--help"],
+                           cwd=source, env=env, capture_output=True, text=True).stdout
+    return "--intervals" if "--intervals" in usage else "--mesh"
+
+
 def run_predict(source: Path, out: Path, speed: float, mesh: int, guess: Path | None = None,
                 config: Path | None = None) -> dict:
     """One predict process from the package in `source` (settings `config`, default its own);
     its measures plus wall time (s) and peak resident memory (MB)."""
     cmd = [sys.executable, "-m", "treadgait_ros.cli.main", "predict", "--belt-speed", str(speed),
-           "--intervals", str(mesh), "--out", str(out), "--json"]
+           intervals_flag(source), str(mesh), "--out", str(out), "--json"]
     if guess is not None:
         cmd += ["--guess", str(guess)]
     if config is not None:
