@@ -17,6 +17,7 @@ SUBCOMMANDS = [
     "block",
     "predict",
     "study",
+    "sweep",
     "replay",
     "live",
     "bag_validate",

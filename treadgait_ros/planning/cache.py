@@ -13,12 +13,12 @@ import hashlib
 import json
 import os
 import re
-import tempfile
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from treadgait_ros.collocation import Solution
 from treadgait_ros.errors import InputError
+from treadgait_ros.io.atomic import write_atomic
 from treadgait_ros.io.solution_files import solution_from_dict, solution_to_dict
 from treadgait_ros.models import ModelEdits
 from treadgait_ros.problems.gait_settings import GaitSettings
@@ -123,14 +123,5 @@ class SolutionCache:
         target = self.path(speed)
         text = json.dumps({"key": self.key, "belt_speed_mps": key_speed(speed_key(speed)),
                            "measures": measures, "half": solution_to_dict(half)})
-        fd, temp = tempfile.mkstemp(prefix=".tmp-", suffix=".json", dir=self.folder)
-        try:
-            with os.fdopen(fd, "w", encoding="utf-8") as stream:
-                stream.write(text)
-                stream.flush()
-                os.fsync(stream.fileno())
-            os.replace(temp, target)
-        except BaseException:
-            Path(temp).unlink(missing_ok=True)
-            raise
+        write_atomic(target, text)
         return target
