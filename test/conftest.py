@@ -21,7 +21,7 @@ COARSE_GAIT_FILES = {"test_gait.py", "test_gait_strategy.py", "test_planner.py",
                      "test_bag_validate.py", "test_ros_conventions.py", "test_live_view.py", "test_active_bounds.py"}
 
 
-LONGEST_FIRST = (COARSE_GROUP, "test_study.py", "test_colcon_build.py")  # minutes each; the rest, seconds
+LONGEST_FIRST = (COARSE_GROUP, "test_study.py", "test_sweep.py", "test_colcon_build.py")  # minutes each; the rest, seconds
 
 
 def _group(item) -> str:

@@ -9,6 +9,6 @@ treadgait_sweep:
     muscle_groups:                         # names for sets of muscles, usable where a muscle name is
       plantarflexors: [soleus_r, gastroc_r, soleus_l, gastroc_l]
     strength:                              # a grid axis per muscle or group
-      plantarflexors: [1.0, 0.7, 0.4]
+      plantarflexors: [1.0, 0.75, 0.5]
     settings: {}                           # overrides of config/gait.yaml (e.g. {intervals: 20})
     starts: 1                              # the first N starts of the strategy (cold and warm)

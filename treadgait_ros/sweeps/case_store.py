@@ -78,3 +78,17 @@ class CaseStore:
         for name, data in files.items():
             write_atomic(folder / name, data)
         return write_atomic(folder / CASE_FILE, json.dumps(record, indent=1))
+
+
+def predict_args(out: str | Path, record: dict, dest: str | Path) -> list[str]:
+    """The `treadgait predict` arguments that solve a finished case on its own, as the sweep did:
+    its settings.yaml and edits.yaml, its speed and surface, and the guess it started from."""
+    out = Path(out)
+    folder = out / CASES / record["case"]
+    args = ["predict", "--belt-speed", repr(record["speed_mps"]), "--config", str(folder / "settings.yaml"),
+            "--edits", str(folder / "edits.yaml"), "--out", str(dest), "--json"]
+    if record["surface"] == "overground":
+        args.append("--overground")
+    if record.get("guess_file"):
+        args += ["--guess", str(out / record["guess_file"])]
+    return args

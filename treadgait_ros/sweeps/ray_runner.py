@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import json
 import os
+import socket
 import time
 from dataclasses import dataclass, field
 from urllib.parse import urlparse
@@ -62,11 +63,23 @@ def start_ray(address: str | None, workers: int | None):
     if address is None:
         ray.init(num_cpus=workers, _node_ip_address=LOOPBACK, include_dashboard=False, **common)
     else:
+        _check_answers(address)
         try:
             ray.init(address=address, **common)
         except ConnectionError as err:
             raise InputError(f"--address {address}: no Ray cluster answers there ({err})") from None
     return ray
+
+
+def _check_answers(address: str, timeout_s: float = 5.0) -> None:
+    """InputError unless something accepts a TCP connection at address (host:port of a Ray
+    head's GCS); ray.init would otherwise wait minutes for a head that is not there."""
+    parsed = urlparse(address if "://" in address else f"ray://{address}")
+    if parsed.scheme == "ray" and parsed.hostname and parsed.port:
+        try:
+            socket.create_connection((parsed.hostname, parsed.port), timeout=timeout_s).close()
+        except OSError as err:
+            raise InputError(f"--address {address}: no Ray cluster answers there ({err.strerror or err})") from None
 
 
 def _outcome(answer: dict) -> str:
@@ -137,11 +150,13 @@ def run_sweep(store: CaseStore, workers: int | None = None, address: str | None 
                     answer = ray.get(ref)
                 except ray.exceptions.RayError as err:   # worker died, out of memory, node lost
                     first = str(err).strip().splitlines()[0] if str(err).strip() else ""
-                    answer = {"error": None, "system": f"{type(err).__name__}: {first}", "files": {}, "measures": None}
+                    answer = {"error": None, "system": f"{type(err).__name__}: {first}", "files": {}, "measures": None,
+                              **_attempt_facts(store.folder(case) / f"attempt_{n}.json")}
                 text = f"worker failure: {answer['system']}" if answer.get("system") else _outcome(answer)
                 attempts[case].append({"attempt": n, "guess": store.keys[up] if up else None, "outcome": text,
                                        "pid": answer.get("pid"), "host": answer.get("host"),
-                                       "wall_s": answer.get("wall_s")})
+                                       "wall_s": answer.get("wall_s"),
+                                       **({"traceback": answer["traceback"]} if answer.get("traceback") else {})})
                 label = f"{case.edit.name} {case.surface} {case.speed:g} m/s"
                 if text != "converged" and len(attempts[case]) < ATTEMPTS:
                     if up is not None and not answer.get("system"):
@@ -171,6 +186,15 @@ def run_sweep(store: CaseStore, workers: int | None = None, address: str | None 
         ray.shutdown()
     outcome.wall_s = time.monotonic() - started
     return outcome
+
+
+def _attempt_facts(path) -> dict:
+    """pid and host of an attempt whose worker died, from the note it wrote before solving."""
+    try:
+        facts = json.loads(path.read_text(encoding="utf-8"))
+        return {"pid": facts.get("pid"), "host": facts.get("host")}
+    except (OSError, ValueError):
+        return {}
 
 
 def _json_safe(value):
