@@ -5,6 +5,7 @@ listens on loopback only; bad grids are refused before any solve, naming the val
 import json
 import os
 import re
+import secrets
 import signal
 import socket
 import subprocess
@@ -35,9 +36,9 @@ MEASURES = ("objective", "step_time_s", "step_length_m", "peak_vgrf_bw", "peak_h
 RAY_PROCESSES = re.compile(r'"(ray::[^"]*|raylet|gcs_server|python[0-9.]*|ray)",pid=(\d+)')
 
 
-def treadgait(*args, **kw) -> subprocess.Popen:
-    return subprocess.Popen([sys.executable, "-m", "treadgait_ros.cli.main", *map(str, args)], env=ENV,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kw)
+def treadgait(*args, env=None) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-m", "treadgait_ros.cli.main", *map(str, args)], env=env or ENV,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
 def write_grid(folder: Path, text: str = GRID, name: str = "grid.yaml") -> Path:
@@ -162,7 +163,11 @@ def head(tmp_path_factory):
     """`ray start --head` on 127.0.0.1 at free ports, in its own process group; killed at the end."""
     temp = tmp_path_factory.mktemp("ray")
     port = free_port()
-    env = dict(ENV, RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER="0")
+    token = temp / "auth_token"   # this head's own token (Ray's token authentication)
+    token.write_text(secrets.token_hex(32))
+    token.chmod(0o600)
+    client = dict(RAY_AUTH_MODE="token", RAY_AUTH_TOKEN_PATH=str(token))
+    env = dict(ENV, RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER="0", **client)
     proc = subprocess.Popen(
         [str(Path(sys.executable).parent / "ray"), "start", "--head", "--block", "--node-ip-address=127.0.0.1",
          f"--port={port}", "--include-dashboard=false", "--disable-usage-stats", "--num-cpus=2",
@@ -177,11 +182,11 @@ def head(tmp_path_factory):
             time.sleep(0.5)
         assert proc.poll() is None, f"ray start --head exited with {proc.returncode}"
         time.sleep(3)   # the raylet registers after the GCS answers
-        yield f"127.0.0.1:{port}"
+        yield f"127.0.0.1:{port}", client
     finally:
         os.killpg(proc.pid, signal.SIGTERM)
         try:
-            proc.wait(timeout=10)
+            proc.wait(timeout=2)
         except subprocess.TimeoutExpired:
             os.killpg(proc.pid, signal.SIGKILL)
     time.sleep(2)
@@ -190,8 +195,10 @@ def head(tmp_path_factory):
 
 
 def test_the_same_sweep_through_address_gives_the_same_table(killed, head, tmp_path):
+    address, client = head
     out = tmp_path / "out"
-    proc = treadgait("sweep", "--config", write_grid(tmp_path), "--out", out, "--address", head, "--workers", 2)
+    proc = treadgait("sweep", "--config", write_grid(tmp_path), "--out", out, "--address", address, "--workers", 2,
+                     env=dict(ENV, **client))
     listeners, deadline = [], time.monotonic() + 600
     while proc.poll() is None and time.monotonic() < deadline:
         if not listeners and (out / CASES).is_dir():
@@ -209,7 +216,7 @@ def test_the_same_sweep_through_address_gives_the_same_table(killed, head, tmp_p
 
 
 def test_a_failed_case_is_recorded_retried_and_never_stops_the_others(tmp_path):
-    grid = GRID.replace("settings: {intervals: 8}", "settings: {intervals: 8, max_iterations: 2}").replace(
+    grid = GRID.replace("settings: {intervals: 8}", "settings: {intervals: 8, max_iterations: 2, strategy: {limited_memory_iterations: 1}}").replace(
         "plantarflexors: [1.0, 0.8]", "plantarflexors: [1.0]")
     out = tmp_path / "out"
     proc = treadgait("sweep", "--config", write_grid(tmp_path, grid), "--out", out, "--workers", 2, "--json")
