@@ -216,8 +216,8 @@ def test_the_same_sweep_through_address_gives_the_same_table(killed, head, tmp_p
 
 
 def test_a_failed_case_is_recorded_retried_and_never_stops_the_others(tmp_path):
-    grid = GRID.replace("settings: {intervals: 8}", "settings: {intervals: 8, max_iterations: 2, strategy: {limited_memory_iterations: 1}}").replace(
-        "plantarflexors: [1.0, 0.8]", "plantarflexors: [1.0]")
+    capped = "settings: {intervals: 8, max_iterations: 2, strategy: {limited_memory_iterations: 1}}"
+    grid = GRID.replace("settings: {intervals: 8}", capped).replace("plantarflexors: [1.0, 0.8]", "plantarflexors: [1.0]")
     out = tmp_path / "out"
     proc = treadgait("sweep", "--config", write_grid(tmp_path, grid), "--out", out, "--workers", 2, "--json")
     stdout, stderr = proc.communicate(timeout=300)
