@@ -22,7 +22,7 @@ COARSE_GAIT_FILES = {"test_gait.py", "test_gait_strategy.py", "test_planner.py",
                      "test_cost_terms.py"}
 
 
-LONGEST_FIRST = (COARSE_GROUP, "test_study.py", "test_colcon_build.py")  # minutes each; the rest, seconds
+LONGEST_FIRST = (COARSE_GROUP, "test_study.py", "test_sweep.py", "test_colcon_build.py")  # minutes each; the rest, seconds
 
 
 def _group(item) -> str:
