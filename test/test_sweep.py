@@ -126,7 +126,7 @@ def test_chains_warm_start_each_edit_from_its_cold_case(killed):
     for edit in {r["edit"] for r in rows}:
         cold, warm = sorted((r for r in rows if r["edit"] == edit), key=lambda r: r["speed_mps"])
         assert cold["guess"] == "" and warm["guess"] == cold["case"], (cold, warm)
-        assert warm["chosen_start"] == "guess_limited_memory"
+        assert warm["chosen_start"] == "guess"
 
 
 def test_every_ray_port_listens_on_loopback_only(killed):
