@@ -77,11 +77,11 @@ def time_scaled(solution: Solution, model, factor: float) -> Solution:
     out = solution.interpolate(solution.time)
     out.time = solution.time[0] + factor * (solution.time - solution.time[0])
     speeds = {speed_path(model, c) for c in model.coordinate_names}
+    accelerations = {der_name(s) for s in speeds}
     for name in speeds & set(out.states):
         out.states[name] = solution.states[name] / factor
     for name, values in solution.derivatives.items():
-        state_scale = next((1.0 / factor for s in speeds if der_name(s) == name), 1.0)
-        out.derivatives[name] = values * state_scale / factor
+        out.derivatives[name] = values / factor ** (2 if name in accelerations else 1)
     return out
 
 
