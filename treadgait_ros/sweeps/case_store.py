@@ -73,8 +73,9 @@ class CaseStore:
         return folder
 
     def write(self, case: SweepCase, files: dict[str, bytes], record: dict) -> Path:
-        """A case's result files (name -> bytes), then its case.json, each atomically."""
-        folder = self.prepare(case)
+        """A case's result files (name -> bytes), then its case.json, each atomically, into the
+        folder `prepare` made when the case was submitted."""
+        folder = self.folder(case)
         for name, data in files.items():
             write_atomic(folder / name, data)
         return write_atomic(folder / CASE_FILE, json.dumps(record, indent=1))
