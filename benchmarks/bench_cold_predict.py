@@ -6,7 +6,9 @@
 
 Each predict is its own process (the baseline's imports its own package from the worktree, with
 this venv), started from nothing: model load, builds, tracking guess, prediction, measures and
-files. Prints, for each: wall time, peak resident memory of the process (getrusage of the
+files, with the problems compiled beforehand (`treadgait compile`, timed; instant when this
+machine has compiled them) and once more on CasADi's virtual machine (TREADGAIT_COMPILE=off).
+Prints, for each: wall time, peak resident memory of the process (getrusage of the
 child), IPOPT iterations of tracking and prediction, solver builds, objective and step; then
 the ratios baseline / ours. Then a warm re-solve of ours at --warm-speed from our cold result
 (`--guess`), as a fraction of our cold wall time (whole processes, and builds plus solves: what a
@@ -36,16 +38,17 @@ def intervals_flag(source: Path) -> str:
 
 
 def run_predict(source: Path, out: Path, speed: float, mesh: int, guess: Path | None = None,
-                config: Path | None = None) -> dict:
-    """One predict process from the package in `source` (settings `config`, default its own);
-    its measures plus wall time (s) and peak resident memory (MB)."""
+                config: Path | None = None, env: dict | None = None) -> dict:
+    """One predict process from the package in `source` (settings `config`, default its own;
+    `env`: further environment variables); its measures plus wall time (s) and peak resident
+    memory (MB)."""
     cmd = [sys.executable, "-m", "treadgait_ros.cli.main", "predict", "--belt-speed", str(speed),
            intervals_flag(source), str(mesh), "--out", str(out), "--json"]
     if guess is not None:
         cmd += ["--guess", str(guess)]
     if config is not None:
         cmd += ["--config", str(config)]
-    env = dict(os.environ, PYTHONPATH=str(source), MPLBACKEND="Agg")
+    env = dict(os.environ, PYTHONPATH=str(source), MPLBACKEND="Agg", **(env or {}))
     start = time.perf_counter()
     proc = subprocess.Popen(cmd, cwd=source, env=env, stdout=subprocess.PIPE,
                             stderr=subprocess.DEVNULL, text=True)
@@ -80,11 +83,18 @@ def main() -> None:
     args = parser.parse_args()
     work = args.work or Path(tempfile.mkdtemp(prefix="bench_cold_"))
     work.mkdir(parents=True, exist_ok=True)
+    start = time.perf_counter()   # compiled problems: once per machine (instant when already done)
+    compiled = subprocess.run([sys.executable, "-m", "treadgait_ros.cli.main", "compile"], cwd=REPO,
+                              capture_output=True, text=True)
+    print(compiled.stdout.strip())
+    print(f"treadgait compile: {time.perf_counter() - start:.1f} s, exit {compiled.returncode}")
     results = {"ours": run_predict(REPO, work / "ours", args.speed, args.intervals)}
     results["ours_warm"] = run_predict(REPO, work / "ours_warm", args.warm_speed, args.intervals,
                                        guess=work / "ours" / "half_cycle.json")
     results["ours_cold_at_warm_speed"] = run_predict(REPO, work / "ours_cold_warm_speed", args.warm_speed,
                                                      args.intervals)
+    results["ours_virtual_machine"] = run_predict(REPO, work / "ours_vm", args.speed, args.intervals,
+                                                  env={"TREADGAIT_COMPILE": "off"})
     if not args.skip_baseline:
         results["baseline"] = run_predict(args.baseline.resolve(), work / "baseline", args.speed,
                                           args.intervals)
@@ -101,6 +111,14 @@ def main() -> None:
     print(f"warm {args.warm_speed} m/s / cold {args.speed} m/s: process wall {warm['wall_s'] / ours['wall_s']:.3f}, "
           f"builds + solves {solving(warm) / solving(ours):.3f} ({solving(warm):.1f} s / {solving(ours):.1f} s)")
     print(f"warm / cold objective at {args.warm_speed} m/s: {warm['objective'] / other['objective']:.6f}")
+    vm = results["ours_virtual_machine"]
+    print(f"virtual machine / compiled C: wall {vm['wall_s'] / ours['wall_s']:.2f}, iterations "
+          f"{vm.get('iterations')} / {ours.get('iterations')}, objective {vm['objective'] / ours['objective']:.9f}; "
+          f"evaluation: {ours.get('evaluation')!r} / {vm.get('evaluation')!r}")
+    for name, m in results.items():
+        if m.get("iterations"):
+            print(f"{name}: {m['solve_time_s'] / m['iterations']:.3f} s per IPOPT iteration "
+                  f"({m['iterations']} iterations, {m['solve_time_s']:.1f} s of solves)")
     if "baseline" in results:
         base = results["baseline"]
         print(f"baseline / ours: wall {base['wall_s'] / ours['wall_s']:.2f}, "

@@ -9,7 +9,7 @@
 #   INTERVALS   planner mesh intervals (default 50, the validated mesh: about 4 minutes on 2 cores)
 #   CACHE       planner solution cache (default $OUT/cache; delete it to solve everything again)
 #   LIVE_VIEW   set to 1 to serve the topics to Foxglove while it runs (ws://127.0.0.1:${LIVE_PORT:-8765})
-#   SKIP_SETUP  set to 1 to skip scripts/setup.sh
+#   SKIP_SETUP  set to 1 to skip scripts/setup.sh (the compile of the planner's problems still runs)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT=${OUT:-out/demo}
@@ -21,6 +21,8 @@ SOLVE_TIMEOUT=${SOLVE_TIMEOUT:-600}   # s after the schedule's end to wait for t
 source scripts/ros_env.sh
 export MPLBACKEND=Agg
 mkdir -p "$OUT"
+# the planner's problems compiled to C once per machine (about 70 s on 2 cores; instant when done)
+.venv/bin/treadgait compile | tee "$OUT/compile.log"
 rm -rf "$OUT/bag"
 cat > "$OUT/planner_demo.yaml" <<EOF
 /**/planner:

@@ -4,6 +4,7 @@ gait solve for every test file that only needs some converged gait.
 Under pytest-xdist (scripts/test.sh runs two workers) each test file stays on one worker, so its
 module fixtures are computed once; the files that share `coarse_gait` stay together.
 """
+import os
 from pathlib import Path
 
 import pytest
@@ -14,6 +15,8 @@ from treadgait_ros.problems.surface import Surface
 from treadgait_ros.problems.gait_settings import load_gait_settings
 
 REPO = Path(__file__).resolve().parents[1]
+# no background compiles of every problem the suite builds (test_compiled_functions turns them on)
+os.environ.setdefault("TREADGAIT_COMPILE", "off")
 COARSE_INTERVALS = 8
 COARSE_SPEED = 1.0   # m/s, treadmill
 COARSE_GROUP = "coarse_gait"   # the xdist group of the files below

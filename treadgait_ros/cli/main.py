@@ -23,6 +23,7 @@ SUBCOMMANDS = [
     "bag_validate",
     "bag_repair",
     "model_check",
+    "compile",
 ]
 
 

@@ -19,7 +19,8 @@ JSON_KEYS = ("converged", "status", "iterations", "solve_time_s", "objective", "
              "peak_hip_extension_deg", "peak_ankle_plantarflexion_deg", "mean_com_speed_ground_mps",
              "mean_vgrf_bw", "belt_speed_mps", "walking_speed_mps", "surface", "intervals",
              "chosen_start", "chosen_index", "starts_tried", "starts_converged", "objective_range",
-             "max_joint_rmse_to_chosen_deg", "starts", "active_bounds", "metabolic_cot_j_per_kg_m")
+             "max_joint_rmse_to_chosen_deg", "starts", "active_bounds", "metabolic_cot_j_per_kg_m",
+             "evaluation")
 
 
 def add_parser(subparsers) -> None:

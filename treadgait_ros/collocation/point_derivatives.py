@@ -31,11 +31,13 @@ SPARSITIES = ("jac", "hess", "integrand_jac", "boundary_jac", "boundary_hess")  
 @dataclass
 class PointDerivatives:
     """The derivative functions (FUNCTIONS; outputs: nonzeros of each derivative) and where
-    those nonzeros sit (SPARSITIES: row and column arrays); from_cache: loaded, not built."""
+    those nonzeros sit (SPARSITIES: row and column arrays); from_cache: loaded, not built;
+    entry: the cache folder holding them (collocation.compiled_functions compiles it)."""
 
     functions: dict[str, ca.Function]
     sparsity: dict[str, tuple[np.ndarray, np.ndarray]]
     from_cache: bool = False
+    entry: Path | None = None   # the cache entry (also holds point.casadi); None: cache off
 
 
 def _nonzeros(expr: ca.SX) -> ca.SX:
@@ -112,24 +114,28 @@ def _load(entry: Path) -> PointDerivatives | None:
             sparsity = {name: (data[f"{name}_rows"], data[f"{name}_cols"]) for name in SPARSITIES}
     except (OSError, RuntimeError, KeyError, ValueError):
         return None
-    return PointDerivatives(functions, sparsity, from_cache=True)
+    return PointDerivatives(functions, sparsity, from_cache=True, entry=entry)
 
 
-def _store(folder: Path, key: str, derivatives: PointDerivatives) -> None:
-    """Write an entry atomically (a temporary folder renamed into place); a cache that cannot be
-    written only costs the next process a build."""
+def _store(folder: Path, key: str, derivatives: PointDerivatives, point: ca.Function) -> bool:
+    """Write an entry (the derivatives and the point function) atomically: a temporary folder
+    renamed into place. False when it could not be written: that only costs the next process
+    a build."""
     temp = None
     try:
         folder.mkdir(parents=True, exist_ok=True)
         temp = Path(tempfile.mkdtemp(prefix=".tmp-", dir=folder))
         for name, function in derivatives.functions.items():
             function.save(str(temp / f"{name}.casadi"))
+        point.save(str(temp / "point.casadi"))
         np.savez(temp / "sparsity.npz", **{f"{name}_{part}": array for name, pair in derivatives.sparsity.items()
                                            for part, array in zip(("rows", "cols"), pair)})
         os.replace(temp, folder / key)   # fails if another process stored the same entry first
     except OSError:
         if temp is not None:
             shutil.rmtree(temp, ignore_errors=True)
+        return (folder / key).is_dir()
+    return True
 
 
 def point_derivatives(point: ca.Function, boundary: ca.Function, integrand_rows: np.ndarray) -> PointDerivatives:
@@ -144,5 +150,6 @@ def point_derivatives(point: ca.Function, boundary: ca.Function, integrand_rows:
             return cached
         shutil.rmtree(entry, ignore_errors=True)   # unreadable: built again below
     derivatives = build(point, boundary, integrand_rows)
-    _store(folder, entry.name, derivatives)
+    if _store(folder, entry.name, derivatives, point):
+        derivatives.entry = entry
     return derivatives

@@ -12,7 +12,9 @@ so the constraint Jacobian is C_w + C_y blockdiag(d phi/dz) + C_b d g_b/dz_b and
 Hessian of the Lagrangian is the sum of the point Hessians of (C_y^T lam)_i . phi and the
 boundary Hessian. phi is differentiated once (about 0.2 s for the gait point), mapped over
 the points (on several threads), and the nonzeros of every point's derivatives land in the
-NLP's sparse matrices through fixed sparse maps computed once here.
+NLP's sparse matrices through fixed sparse maps computed once here. phi and its derivatives
+are evaluated compiled to C once their cache entry holds a compiled library
+(collocation.compiled_functions), by CasADi's virtual machine until then.
 """
 from __future__ import annotations
 
@@ -22,6 +24,7 @@ import casadi as ca
 import numpy as np
 import scipy.sparse as sp
 
+from treadgait_ros.collocation.compiled_functions import compiled
 from treadgait_ros.collocation.point_derivatives import point_derivatives
 
 
@@ -88,7 +91,8 @@ class SeparableNLP:
     consts: (nc, n) constants of each point; boundary: Function (z_b, I) -> (g_b, cost_b),
     SX, where I = Q vec(Y) are the integrals; zb: (nz_b,) NLP indices; C_w (ng, nw),
     C_y (ng, ny * n), C_b (ng, ng_b), Q (n_I, ny * n): sparse (scipy) or None; threads:
-    evaluation threads of the mapped point functions.
+    evaluation threads of the mapped point functions. evaluation: 'compiled C' or
+    'virtual machine (<why>)'.
     """
 
     def __init__(self, nw: int, point: ca.Function, Z: np.ndarray, consts: np.ndarray,
@@ -101,11 +105,14 @@ class SeparableNLP:
         C_b, Q = _csc(C_b, (ng, ngb)), _csc(Q, (nI, ny * self.n))
 
         # Derivatives of one point and of the boundary (built once, kept on disk)
-        self.point, self.boundary = point, boundary
+        self.boundary = boundary
         self.integrand_rows = np.unique(Q.tocoo().col % ny) if Q.nnz else np.zeros(0, np.int64)
         derived = point_derivatives(point, boundary, self.integrand_rows)
-        self.derivatives_from_cache = derived.from_cache
-        f = derived.functions
+        self.derivatives_from_cache, self.entry = derived.from_cache, derived.entry
+        f = {"point": point, **derived.functions}
+        library, self.evaluation = compiled(derived.entry, f)
+        f = library or f
+        point = self.point = f["point"]
         self.point_jac, self.point_hess = f["point_jac"], f["point_hess"]
         self.boundary_first, self.boundary_second = f["boundary_first"], f["boundary_second"]
         self.point_integrand_jac, self.point_integrand_vjp = f["point_integrand_jac"], f["point_integrand_vjp"]

@@ -13,6 +13,7 @@ from collections.abc import Callable
 import casadi as ca
 import numpy as np
 
+from treadgait_ros.collocation.allocator import keep_freed_memory
 from treadgait_ros.collocation.problem import OptimalControlProblem
 from treadgait_ros.collocation.solution import Solution
 from treadgait_ros.collocation.transcription import Method, Transcription
@@ -169,6 +170,7 @@ class NlpSolver:
         warm = tr.warm_multipliers(guess) if options.warm_start else None
         before = self.build_time_s
         solver, callback = self._ipopt(options, warm is not None)
+        keep_freed_memory()
         callback.reset(progress)
         start = time.perf_counter()
         result = solver(x0=w0, lbx=lbw, ubx=ubw, lbg=tr.lbg, ubg=tr.ubg, **(warm or {}))

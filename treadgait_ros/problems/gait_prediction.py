@@ -272,6 +272,7 @@ class GaitPredictor:
         measures.update(self._evidence(result, outcomes, chosen, frame))
         measures["solve_frame"] = frame.kind
         measures["solver_build_s"] = self.build_time_s() - built
+        measures["evaluation"] = problem.transcription.nlp.evaluation   # compiled C or the VM, and why
         if tracking is not None:
             measures["tracking_converged"] = bool(tracking.success)
             measures["tracking_iterations"] = int(tracking.iterations)

@@ -1,0 +1,62 @@
+"""`treadgait compile`: compile a model's gait problems to C now, so that every later process
+evaluates them compiled (collocation.compiled_functions).
+
+    treadgait compile [--config YAML] [--model FILE] [--edits YAML] [--jobs N]
+
+Builds the problems that `predict` and the planner solve with these settings (predictive on
+both surfaces; tracking too when a start begins there) and compiles each one's cache entry that
+has no compiled library yet, in the foreground, printing each as it goes. Without a C compiler
+it says so and exits 1; the solvers then run on CasADi's virtual machine.
+"""
+from __future__ import annotations
+
+import os
+import time
+
+from treadgait_ros.collocation import compiled_functions
+from treadgait_ros.planning import GaitService
+from treadgait_ros.problems.gait_strategy import origin
+from treadgait_ros.problems.surface import ProblemKind, SurfaceKind
+
+
+def add_parser(subparsers) -> None:
+    """Register `compile`."""
+    p = subparsers.add_parser("compile", help="compile a model's gait problems to C (once per machine)",
+                              description=__doc__)
+    p.add_argument("--config", default=None, help="settings YAML (default config/gait.yaml)")
+    p.add_argument("--model", default=None, help="OpenSim model (default: bundled 2D_gait.osim)")
+    p.add_argument("--edits", default=None, help="model edits YAML (muscle strength, mass)")
+    p.add_argument("--jobs", type=int, default=None, help="compiler processes at once (default: one a core)")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    """Build, then compile every entry without a library; 1 when one could not be compiled."""
+    os.environ[compiled_functions.COMPILE_ENV] = "off"   # building must not start background compiles
+    service = GaitService.from_files(args.config, args.model, args.edits)
+    settings = service.settings
+    kinds = [ProblemKind.PREDICTIVE]
+    if any(origin(s) == "tracking" for s in (*settings.starts, *settings.warm_starts)):
+        kinds.append(ProblemKind.TRACKING)
+    failed = 0
+    for kind in kinds:
+        for surface in SurfaceKind:
+            nlp = service.predictor.problem(kind, surface).transcription.nlp
+            label = f"{kind} {surface}"
+            if nlp.entry is None:
+                print(f"[compile] {label}: the function cache is off ({compiled_functions.CACHE_OFF_HINT})")
+                failed = 1
+                continue
+            if (nlp.entry / compiled_functions.LIBRARY).is_file():
+                print(f"[compile] {label}: already compiled ({nlp.entry.name})")
+                continue
+            print(f"[compile] {label}: compiling {nlp.entry.name} ...", flush=True)
+            start = time.perf_counter()
+            try:
+                compiled_functions.compile_entry(nlp.entry, args.jobs)
+            except compiled_functions.CompileError as err:
+                print(f"[compile] {label}: {err}")
+                failed = 1
+                continue
+            print(f"[compile] {label}: done in {time.perf_counter() - start:.1f} s", flush=True)
+    return failed
