@@ -18,6 +18,18 @@ treadgait_gait:
       activation_rate: 0.0                             # sum of squared activation rates, 1/s^2
       metabolic_energy: 0.0                            # muscles' metabolic rate per body mass, W/kg: Bhargava et al. 2004
                                                        # (J Biomech 37:81), smoothed as OpenSim's (models/metabolics.py)
+      passive_torque: 0.0                              # sum of squared passive joint torques, (N m)^2 (Falisse et al. 2019
+                                                       # weigh them); needs passive_torques.enabled
+    passive_torques:                                   # ligament-like torques at the ends of joint ranges plus damping, added to the
+                                                       # dynamics of every gait problem (models/passive_torques.py): Anderson 1999
+                                                       # (PhD thesis, table G.2) as used by Falisse et al. 2019 (J R Soc Interface
+                                                       # 16:20190402). k: [k1 N m, k2 1/rad, k3 N m, k4 1/rad], range: [lower, upper] rad
+      enabled: false
+      damping: 0.1                                     # N m s/rad (Falisse et al. 2019)
+      joints:                                          # <joint> applies to <joint>_l and <joint>_r
+        hip_flexion: {k: [-2.44, 5.05, 1.51, -21.88], range: [-0.6981, 1.81]}
+        knee_angle: {k: [-6.09, 33.94, 11.03, -11.33], range: [-2.4, 0.13]}
+        ankle_angle: {k: [-2.03, 38.11, 0.18, -12.12], range: [-0.74, 0.52]}
     tracking:
       coordinate_weight: 10.0                          # per rad^2 (m^2) s
       activation_weight: 1.0                           # per activation^2 s

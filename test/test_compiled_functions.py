@@ -114,4 +114,4 @@ def test_the_compile_command_names_a_missing_compiler_and_fails(cache, monkeypat
     assert main(["compile"]) == 1
     out = capsys.readouterr().out
     for surface in ("treadmill", "overground"):
-        assert f"[compile] predictive {surface}: no C compiler: 'no-such-compiler-here'" in out
+        assert f"predictive {surface}: no C compiler: 'no-such-compiler-here'" in out

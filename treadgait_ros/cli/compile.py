@@ -38,7 +38,7 @@ def run(args) -> int:
     kinds = [ProblemKind.PREDICTIVE]
     if any(origin(s) == "tracking" for s in (*settings.starts, *settings.warm_starts)):
         kinds.append(ProblemKind.TRACKING)
-    failed = 0
+    failed, todo = 0, {}
     for kind in kinds:
         for surface in SurfaceKind:
             nlp = service.predictor.problem(kind, surface).transcription.nlp
@@ -46,17 +46,18 @@ def run(args) -> int:
             if nlp.entry is None:
                 print(f"[compile] {label}: the function cache is off ({compiled_functions.CACHE_OFF_HINT})")
                 failed = 1
-                continue
-            if (nlp.entry / compiled_functions.LIBRARY).is_file():
+            elif (nlp.entry / compiled_functions.LIBRARY).is_file():
                 print(f"[compile] {label}: already compiled ({nlp.entry.name})")
-                continue
-            print(f"[compile] {label}: compiling {nlp.entry.name} ...", flush=True)
-            start = time.perf_counter()
-            try:
-                compiled_functions.compile_entry(nlp.entry, args.jobs)
-            except compiled_functions.CompileError as err:
-                print(f"[compile] {label}: {err}")
-                failed = 1
-                continue
-            print(f"[compile] {label}: done in {time.perf_counter() - start:.1f} s", flush=True)
+            else:
+                todo.setdefault(nlp.entry, []).append(label)
+    if not todo:
+        return failed
+    names = "; ".join(f"{', '.join(labels)} ({entry.name})" for entry, labels in todo.items())
+    print(f"[compile] compiling {names} ...", flush=True)
+    start = time.perf_counter()
+    errors = compiled_functions.compile_entries(list(todo), args.jobs)
+    for labels, error in zip(todo.values(), errors):
+        print(f"[compile] {', '.join(labels)}: " + (str(error) if error else "done"))
+        failed = failed or int(error is not None)
+    print(f"[compile] {time.perf_counter() - start:.1f} s", flush=True)
     return failed

@@ -26,6 +26,7 @@ import sys
 import tempfile
 import time
 from concurrent.futures import ThreadPoolExecutor
+from contextlib import ExitStack
 from pathlib import Path
 
 import casadi as ca
@@ -87,29 +88,60 @@ def _run(command: list[str], what: str) -> None:
                            f"{done.stderr.strip()[-500:]}")
 
 
-def compile_functions(functions: dict[str, ca.Function], library: Path, jobs: int | None = None) -> Path:
-    """Compile `functions` (SX Functions, each exported under its own name) into the shared
-    library `library`, written whole or not at all; CompileError when the compiler is missing
-    or fails."""
+def compile_libraries(targets: list[tuple[dict[str, ca.Function], Path]],
+                      jobs: int | None = None) -> list[CompileError | None]:
+    """Compile each (functions, library) target: its SX Functions, each exported under its own
+    name, into its shared library, written whole or not at all. All targets' C files share one
+    pool of `jobs` compiler processes (default one a core), largest first, so that the cores
+    finish together. Per target: None, or the CompileError that stopped it."""
     cc = compiler()
     if cc is None:
-        raise CompileError(f"no C compiler: {os.environ.get('CC', 'cc')!r} is not on PATH (set CC)")
-    library = Path(library)
-    with tempfile.TemporaryDirectory(prefix=".compile-", dir=library.parent) as temp:
-        objects = []
-        for function in functions.values():
-            source = Path(temp) / f"{function.name()}.c"
-            generator = ca.CodeGenerator(source.name, {"with_header": False, "avoid_stack": True})
-            generator.add(function)
-            source.write_text(split_body(generator.dump()), encoding="utf-8")
-            objects.append(source.with_suffix(".o"))
+        missing = CompileError(f"no C compiler: {os.environ.get('CC', 'cc')!r} is not on PATH (set CC)")
+        return [missing] * len(targets)
+    errors: list[CompileError | None] = [None] * len(targets)
+    with ExitStack() as stack:
+        folders, sources = [], []
+        for i, (functions, library) in enumerate(targets):
+            folder = Path(stack.enter_context(tempfile.TemporaryDirectory(prefix=".compile-", dir=library.parent)))
+            folders.append(folder)
+            for function in functions.values():
+                source = folder / f"{function.name()}.c"
+                generator = ca.CodeGenerator(source.name, {"with_header": False, "avoid_stack": True})
+                generator.add(function)
+                source.write_text(split_body(generator.dump()), encoding="utf-8")
+                sources.append((i, source))
+        sources.sort(key=lambda item: -item[1].stat().st_size)
+
+        def compile_one(item) -> None:
+            i, source = item
+            if errors[i] is None:
+                try:
+                    _run([cc, *FLAGS, "-c", str(source), "-o", str(source.with_suffix(".o"))],
+                         f"compiling {source.stem}")
+                except CompileError as err:
+                    errors[i] = err
+
         with ThreadPoolExecutor(max_workers=jobs or os.cpu_count() or 1) as pool:
-            list(pool.map(lambda o: _run([cc, *FLAGS, "-c", str(o.with_suffix(".c")), "-o", str(o)],
-                                         f"compiling {o.stem}"), objects))
-        linked = Path(temp) / LIBRARY
-        _run([cc, "-shared", *map(str, objects), "-o", str(linked)], "linking")
-        os.replace(linked, library)
-    return library
+            list(pool.map(compile_one, sources))
+        for i, ((functions, library), folder) in enumerate(zip(targets, folders)):
+            if errors[i] is None:
+                linked = folder / LIBRARY
+                try:
+                    _run([cc, "-shared", *(str(folder / f"{f.name()}.o") for f in functions.values()),
+                          "-o", str(linked)], "linking")
+                    os.replace(linked, library)
+                except CompileError as err:
+                    errors[i] = err
+    return errors
+
+
+def compile_functions(functions: dict[str, ca.Function], library: Path, jobs: int | None = None) -> Path:
+    """Compile `functions` into the shared library `library` (compile_libraries, one target);
+    CompileError when the compiler is missing or fails."""
+    error = compile_libraries([(functions, Path(library))], jobs)[0]
+    if error is not None:
+        raise error
+    return Path(library)
 
 
 def load(library: Path, functions: dict[str, ca.Function]) -> dict[str, ca.Function]:
@@ -122,18 +154,28 @@ def load(library: Path, functions: dict[str, ca.Function]) -> dict[str, ca.Funct
             for key, function in functions.items()}
 
 
+def compile_entries(entries: list[Path], jobs: int | None = None) -> list[CompileError | None]:
+    """Compile every function stored in each derivative cache entry (its *.casadi files) into
+    the entry's library, in the foreground, in one pool; per entry None or its CompileError,
+    which is also written in the entry (FAILED) so that builds report it instead of retrying."""
+    entries = [Path(e) for e in entries]
+    targets = [({p.stem: ca.Function.load(str(p)) for p in sorted(e.glob("*.casadi"))}, e / LIBRARY)
+               for e in entries]
+    errors = compile_libraries(targets, jobs)
+    for entry, error in zip(entries, errors):
+        if error is None:
+            (entry / FAILED).unlink(missing_ok=True)
+        else:
+            (entry / FAILED).write_text(str(error), encoding="utf-8")
+    return errors
+
+
 def compile_entry(entry: Path, jobs: int | None = None) -> Path:
-    """Compile every function stored in a derivative cache entry (its *.casadi files) into its
-    library, in the foreground; the library's path."""
-    entry = Path(entry)
-    functions = {p.stem: ca.Function.load(str(p)) for p in sorted(entry.glob("*.casadi"))}
-    try:
-        library = compile_functions(functions, entry / LIBRARY, jobs)
-    except CompileError as err:
-        (entry / FAILED).write_text(str(err), encoding="utf-8")
-        raise
-    (entry / FAILED).unlink(missing_ok=True)
-    return library
+    """Compile one entry (compile_entries); its library's path, or CompileError."""
+    error = compile_entries([entry], jobs)[0]
+    if error is not None:
+        raise error
+    return Path(entry) / LIBRARY
 
 
 def _lock_is_live(lock: Path) -> bool:

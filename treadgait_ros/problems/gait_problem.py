@@ -29,6 +29,7 @@ from treadgait_ros.problems.gait_settings import GaitSettings
 from treadgait_ros.problems.gait_structure import GaitStructure, gait_structure
 from treadgait_ros.problems.surface import ProblemKind, Surface, SurfaceKind
 from treadgait_ros.models.naming import activation_path, control_path, coordinate_kinds, speed_path, value_path
+from treadgait_ros.models.passive_torques import passive_generalized_forces_expr
 
 
 SPEED = "walking_speed"  # the NLP parameter: speed relative to the surface, m/s
@@ -107,10 +108,12 @@ def _build(model, settings: GaitSettings, surface_kind: SurfaceKind, kind: Probl
     scale = ca.DM([settings.rotational_residual_scale if kinds[n] == "rotational"
                    else settings.translational_residual_scale for n in names])
     residual = model.dynamics_residual(q, qd, ocp.der(qd), a, u, belt_velocity)
-    ocp.add_implicit_dynamics(residual / scale)
+    passive = passive_generalized_forces_expr(names, settings.passive_joints, settings.passive_damping, q, qd) \
+        if settings.passive_torques else ca.SX.zeros(len(names))
+    ocp.add_implicit_dynamics((residual + passive) / scale)
     _periodicity(model, ocp, structure)
 
-    return ocp, structure, (q, qd, a, e, u, speed)
+    return ocp, structure, (q, qd, a, e, u, speed, passive)
 
 
 def _periodicity(model, ocp: OptimalControlProblem, s: GaitStructure) -> None:
@@ -137,7 +140,7 @@ def _problem(settings, surface_kind, kind, ocp, structure) -> GaitProblem:
 def tracking_problem(model, settings: GaitSettings, surface_kind: str, reference: StoTable) -> GaitProblem:
     """Track reference coordinates (forward translation zeroed on a treadmill) over the
     reference's duration, plus squared activations and lumbar control."""
-    ocp, structure, (q, qd, a, e, u, _) = _build(model, settings, surface_kind, ProblemKind.TRACKING)
+    ocp, structure, (q, qd, a, e, u, _, _) = _build(model, settings, surface_kind, ProblemKind.TRACKING)
     duration = float(reference.time[-1] - reference.time[0])
     ocp.set_final_time(duration)
     time = reference.time - reference.time[0]
@@ -165,7 +168,7 @@ def predictive_problem(model, settings: GaitSettings, surface_kind: str) -> Gait
     """Least weighted sum of the cost terms of settings.cost_weights (gait_settings.COST_TERMS),
     each integrated over the half cycle per distance walked on the surface, at the surface's
     speed; free half-cycle duration."""
-    ocp, structure, (q, qd, a, e, u, speed) = _build(model, settings, surface_kind, ProblemKind.PREDICTIVE)
+    ocp, structure, (q, qd, a, e, u, speed, passive) = _build(model, settings, surface_kind, ProblemKind.PREDICTIVE)
     lo, hi = settings.step_time_bounds
     ocp.set_final_time(lower=lo, upper=hi, guess=0.5 * (lo + hi))
     com_x = model.com_position(q)[0]
@@ -180,7 +183,8 @@ def predictive_problem(model, settings: GaitSettings, surface_kind: str) -> Gait
     terms = {"effort": lambda: ca.sum1(ca.fabs(e) ** p) + ca.sum1(ca.fabs(u) ** p),
              "joint_acceleration": lambda: ca.sumsqr(ocp.der(qd)),
              "activation_rate": lambda: ca.sumsqr(model.activation_rate(e, a)),
-             "metabolic_energy": lambda: ca.sum1(model.metabolic_rates(e, a, q, qd)) / model.total_mass}
+             "metabolic_energy": lambda: ca.sum1(model.metabolic_rates(e, a, q, qd)) / model.total_mass,
+             "passive_torque": lambda: ca.sumsqr(passive)}
     for term, weight in settings.cost_weights.items():
         if weight:
             integral = ocp.integral(terms[term](), term)

@@ -8,6 +8,7 @@ import numpy as np
 
 from treadgait_ros.collocation import check_intervals
 from treadgait_ros.errors import InputError
+from treadgait_ros.models.passive_torques import PassiveJoint
 from treadgait_ros.problems.gait_strategy import COLD_ORIGINS, check_starts
 from treadgait_ros.problems.surface import SurfaceKind
 from treadgait_ros.settings import DATA_DIR, default_parameters
@@ -17,8 +18,9 @@ from treadgait_ros.settings import DATA_DIR, default_parameters
 # cycle and divided by the distance walked: effort = sum |excitation|^p + |lumbar control|^p;
 # joint_acceleration = sum of squared generalized accelerations, (rad/s^2)^2 and (m/s^2)^2;
 # activation_rate = sum of squared muscle activation rates, 1/s^2; metabolic_energy = the
-# muscles' metabolic energy rate (models/metabolics.py, Bhargava et al. 2004) per body mass, W/kg
-COST_TERMS = ("effort", "joint_acceleration", "activation_rate", "metabolic_energy")
+# muscles' metabolic energy rate (models/metabolics.py, Bhargava et al. 2004) per body mass, W/kg;
+# passive_torque = sum of squared passive joint torques (models/passive_torques.py), (N m)^2
+COST_TERMS = ("effort", "joint_acceleration", "activation_rate", "metabolic_energy", "passive_torque")
 
 
 @dataclass(frozen=True)
@@ -52,6 +54,9 @@ class GaitSettings:
     polish_mu_init: float = 1e-7
     perturbation_deg: float = 3.0
     cost_weights: dict = field(default_factory=lambda: {"effort": 1.0})
+    passive_torques: bool = False   # add the passive joint torques to the dynamics
+    passive_damping: float = 0.0    # N m s/rad
+    passive_joints: dict = field(default_factory=dict)   # joint -> PassiveJoint
 
     def with_overrides(self, **changes) -> GaitSettings:
         """A copy with some fields changed, checked again."""
@@ -88,6 +93,13 @@ class GaitSettings:
                 raise InputError(f"cost.{term} must be a non-negative weight, got {weight!r}")
         if not any(self.cost_weights.values()):
             raise InputError(f"cost: at least one weight must be positive, got {self.cost_weights}")
+        if not (np.isfinite(self.passive_damping) and self.passive_damping >= 0):
+            raise InputError(f"passive_torques.damping must be a non-negative N m s/rad, got {self.passive_damping!r}")
+        if self.passive_torques and not self.passive_joints:
+            raise InputError("passive_torques.enabled needs at least one joint under passive_torques.joints")
+        if self.cost_weights.get("passive_torque") and not self.passive_torques:
+            raise InputError(f"cost.passive_torque is {self.cost_weights['passive_torque']!r} but "
+                             "passive_torques.enabled is false: there are no passive torques to weigh")
         lo, hi = self.step_time_bounds
         if not (0 < lo < hi):
             raise InputError(f"step_time_bounds must satisfy 0 < lower < upper, got {self.step_time_bounds}")
@@ -146,6 +158,10 @@ def load_gait_settings(params: dict | None = None) -> GaitSettings:
             polish_mu_init=float(params["strategy"]["polish_mu_init"]),
             perturbation_deg=float(params["strategy"]["perturbation_deg"]),
             cost_weights={str(k): float(v) for k, v in params["cost"].items()},
+            passive_torques=bool(params["passive_torques"]["enabled"]),
+            passive_damping=float(params["passive_torques"]["damping"]),
+            passive_joints={str(name): PassiveJoint.parse(str(name), value)
+                            for name, value in params["passive_torques"]["joints"].items()},
         )
     except KeyError as err:
         raise InputError(f"gait settings lack {err}") from None
