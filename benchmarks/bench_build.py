@@ -39,7 +39,8 @@ print(json.dumps(out))
 
 
 def build_once(intervals: int, cache: Path) -> dict:
-    env = dict(os.environ, TREADGAIT_FUNCTION_CACHE=str(cache), TREADGAIT_THREADS="1")
+    # no background compile (collocation.compiled_functions): it would run beside the next build
+    env = dict(os.environ, TREADGAIT_FUNCTION_CACHE=str(cache), TREADGAIT_THREADS="1", TREADGAIT_COMPILE="off")
     done = subprocess.run([sys.executable, "-c", CHILD, str(intervals)], capture_output=True, text=True, env=env,
                           check=True)
     return json.loads(done.stdout.strip().splitlines()[-1])

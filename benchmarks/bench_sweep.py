@@ -24,7 +24,9 @@ from pathlib import Path
 from benchmarks.bench_cold_predict import REPO
 from treadgait_ros.sweeps.case_store import CASES, CASE_FILE, predict_args
 
-ENV = dict(os.environ, RAY_USAGE_STATS_ENABLED="0", MPLBACKEND="Agg")
+# TREADGAIT_COMPILE off: a background compile started by the first run would speed up the second
+# and compete with its workers (collocation.compiled_functions), so the ratio would not be fair
+ENV = dict(os.environ, RAY_USAGE_STATS_ENABLED="0", MPLBACKEND="Agg", TREADGAIT_COMPILE="off")
 
 
 def treadgait(args: list[str], log: Path) -> tuple[float, str]:

@@ -251,7 +251,7 @@ class PlannerNode(Node):
         self.solved += 1
         m = plan.measures
         self.get_logger().info(f"solved {plan.speed:.3f} m/s: {m['status']}, {m['iterations']} iterations, "
-                               f"{m['solve_time_s']:.1f} s; cached")
+                               f"{m['solve_time_s']:.1f} s, {m['evaluation']}; cached")
         playing, target = self.playback.speed, self.target
         if playing is not None and target is not None and speed_key(playing) == speed_key(target) != speed_key(plan.speed):
             self.get_logger().info(f"not playing {plan.speed:.3f} m/s: the commanded {target:.3f} m/s plays")
