@@ -9,12 +9,12 @@ in about a minute and 0.9 GB. Each function is one C file; the files compile in 
 job a core) and link into one library in the entry (LIBRARY), renamed into place when whole.
 
 Compiling takes a minute or two, so nothing waits for it: `compiled` returns the entry's library
-when it holds one, else starts one compile of the entry in the background (a process of its own,
-at low priority, running `main`) and the caller
-evaluates with the virtual machine meanwhile; the next process of the same problem loads the
-library. `compile_entry` compiles in the foreground (`treadgait compile`). TREADGAIT_COMPILE:
-`auto` (default) or `off` (never compile, never load). CC names the compiler (default `cc`);
-without one, the virtual machine is used and the reason reported.
+when it holds one, else starts one compile of the entry in the background (a process of its own
+at low priority, running `main`) and the caller evaluates with the virtual machine meanwhile;
+the next process of the same problem loads the library. `compile_entries` compiles entries in
+the foreground, all their files in one pool (`treadgait compile`). TREADGAIT_COMPILE: `auto`
+(default) or `off` (never compile, never load). CC names the compiler (default `cc`); without
+one, the virtual machine is used and the reason reported.
 """
 from __future__ import annotations
 
