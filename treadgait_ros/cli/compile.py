@@ -10,6 +10,7 @@ it says so and exits 1; the solvers then run on CasADi's virtual machine.
 """
 from __future__ import annotations
 
+import argparse
 import os
 import time
 
@@ -22,7 +23,7 @@ from treadgait_ros.problems.surface import ProblemKind, SurfaceKind
 def add_parser(subparsers) -> None:
     """Register `compile`."""
     p = subparsers.add_parser("compile", help="compile a model's gait problems to C (once per machine)",
-                              description=__doc__)
+                              description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--config", default=None, help="settings YAML (default config/gait.yaml)")
     p.add_argument("--model", default=None, help="OpenSim model (default: bundled 2D_gait.osim)")
     p.add_argument("--edits", default=None, help="model edits YAML (muscle strength, mass)")
