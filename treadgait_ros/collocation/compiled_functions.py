@@ -31,6 +31,8 @@ from pathlib import Path
 
 import casadi as ca
 
+from treadgait_ros.collocation.point_derivatives import CACHE_ENV
+
 COMPILE_ENV = "TREADGAIT_COMPILE"
 LIBRARY = "compiled.so"
 LOCK = "compiling.lock"        # a compile of the entry is running (pid and start time inside)
@@ -39,7 +41,7 @@ LOG = "compile.log"
 STALE_LOCK_S = 3600.0          # a lock older than this is a dead compile's
 PART_STATEMENTS = 2000
 FLAGS = ("-O1", "-fPIC")
-CACHE_OFF_HINT = "TREADGAIT_FUNCTION_CACHE=off"
+CACHE_OFF_HINT = f"{CACHE_ENV}=off"
 _BODY = "static int casadi_f0("
 _MAIN = f"import sys; from {__name__} import main; sys.exit(main(sys.argv[1:]))"
 
@@ -48,9 +50,14 @@ class CompileError(RuntimeError):
     """The compiler failed or is missing; the message says which and how."""
 
 
+def compiler_name() -> str:
+    """The C compiler asked for: CC, default cc."""
+    return os.environ.get("CC", "cc")
+
+
 def compiler() -> str | None:
-    """The C compiler's path (CC, default cc), None when there is none."""
-    return shutil.which(os.environ.get("CC", "cc"))
+    """The C compiler's path, None when there is none."""
+    return shutil.which(compiler_name())
 
 
 def enabled() -> bool:
@@ -96,7 +103,7 @@ def compile_libraries(targets: list[tuple[dict[str, ca.Function], Path]],
     finish together. Per target: None, or the CompileError that stopped it."""
     cc = compiler()
     if cc is None:
-        missing = CompileError(f"no C compiler: {os.environ.get('CC', 'cc')!r} is not on PATH (set CC)")
+        missing = CompileError(f"no C compiler: {compiler_name()!r} is not on PATH (set CC)")
         return [missing] * len(targets)
     errors: list[CompileError | None] = [None] * len(targets)
     with ExitStack() as stack:
@@ -223,7 +230,7 @@ def compiled(entry: Path | None, functions: dict[str, ca.Function]) -> tuple[dic
         return None, (f"virtual machine (compile failed: {failed.read_text(encoding='utf-8').strip()}; "
                       f"delete {failed} to try again)")
     if compiler() is None:
-        return None, f"virtual machine (no C compiler: {os.environ.get('CC', 'cc')!r} not on PATH)"
+        return None, f"virtual machine (no C compiler: {compiler_name()!r} not on PATH)"
     started = start_background_compile(Path(entry))
     return None, "virtual machine (" + ("compiling in the background" if started else
                                         "a compile is running in the background") + ")"
