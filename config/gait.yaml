@@ -60,6 +60,16 @@ treadgait_gait:
       polish_mu_init: 1.0e-7                           # IPOPT's first barrier parameter of that polish (and of an exact descent
                                                        # from a neighbour's optimum with its multipliers): small keeps it in the basin
                                                        # (1.2 m/s: 1e-4 -> 0.0363, 1e-6 -> 0.0162, 1e-7 -> 0.0137)
+      coarse_intervals: 20                             # cold starts (tracking and every start) are solved on this mesh, and each
+                                                       # optimum is interpolated onto `intervals` and refined there with the exact
+                                                       # Hessian (0, or not below `intervals`: solved on `intervals` itself).
+                                                       # 50 intervals, 2026-12-18: 0.7 / 1.2 / 1.8 m/s reach 0.003973 / 0.013460 /
+                                                       # 0.032019 (directly on 50: 0.004169 / 0.013700 / 0.032173) in 11 / 25 / 15
+                                                       # refining iterations; from 15 or 12 intervals up to 1.6 % costlier
+      refine_mu_init: 1.0e-8                           # IPOPT's first barrier parameter of that refinement (no multipliers carry
+                                                       # over a mesh change). 1.2 m/s from 20 intervals: 1e-7 -> 0.013715,
+                                                       # 3e-8 -> 0.013515, 1e-8 -> 0.013460, 1e-9 -> 0.013437 (56 iterations);
+                                                       # 0.7 m/s: 1e-6 -> 0.00664, 1e-8 -> 0.003973
       warm_starts: [guess]                             # from a given guess (--guess, the planner's neighbour): the exact descent
                                                        # from the neighbour's optimum, time-scaled to the new speed, with its
                                                        # multipliers and polish_mu_init. From 1.2 m/s (50 intervals, 2026-12-17):

@@ -13,6 +13,7 @@
 #   SCHEDULE    schedule under config/schedules (default speeds_0.7_1.2_1.8.yaml), GAITS the planner's
 #               labels of its stages' gaits separated by ';' (default "0.700 m/s;1.200 m/s;1.800 m/s"),
 #               the first one the warm-up speed; COMPILE_FLAGS for `treadgait compile` (scripts/demo_split.sh)
+#   WAIT_FOR    a line of the planner's log to wait for (SOLVE_TIMEOUT) before the nodes stop (scripts/demo_transition.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT=${OUT:-out/demo}
@@ -75,6 +76,10 @@ for gait in "${SPEEDS[@]}"; do
   wait_for_line "$OUT/planner.log" "[planner]: playing $gait" "$SOLVE_TIMEOUT"
   echo "[demo] planner published $gait: $(grep -F "solved $gait:" "$OUT/planner.log" | tail -1 | sed 's/.*\]: //' || true)"
 done
+if [ -n "${WAIT_FOR:-}" ]; then
+  echo "[demo] waiting for '$WAIT_FOR' in $OUT/planner.log"
+  wait_for_line "$OUT/planner.log" "$WAIT_FOR" "$SOLVE_TIMEOUT"
+fi
 sleep 2   # a few seconds of the last gait's playback
 stop_all
 tail -1 "$OUT/recorder.log"

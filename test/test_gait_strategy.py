@@ -6,7 +6,7 @@ import re
 import numpy as np
 import pytest
 
-from conftest import COARSE_SPEED
+from conftest import COARSE_INTERVALS, COARSE_SPEED
 from treadgait_ros.metrics.gait_cycle import ANGLES, curve_rmse
 from treadgait_ros.problems.gait_cycle import perturbed, reference_guess
 from treadgait_ros.problems.gait_prediction import GaitPredictor, to_surface
@@ -15,6 +15,7 @@ from treadgait_ros.models.naming import value_path
 from treadgait_ros.problems.surface import Surface
 from treadgait_ros.problems.gait_strategy import COLD_ORIGINS, check_starts, first_starts, origin
 from treadgait_ros.errors import InputError
+from treadgait_ros.models import load_model
 from treadgait_ros.problems.gait_settings import load_gait_settings
 from treadgait_ros.settings import default_parameters
 
@@ -84,6 +85,48 @@ def test_cold_treadmill_and_cold_overground_reach_the_same_optimum(coarse_gait, 
     assert max(d[a] for a in ANGLES) < 0.5, d
 
 
+FINE_INTERVALS = 2 * COARSE_INTERVALS
+
+
+@pytest.fixture(scope="module")
+def refined(coarse_gait):
+    """(settings, result): the cold treadmill prediction on FINE_INTERVALS intervals, its start
+    searched on the COARSE_INTERVALS mesh and refined."""
+    settings, model, _ = coarse_gait
+    settings = settings.with_overrides(intervals=FINE_INTERVALS, coarse_intervals=COARSE_INTERVALS)
+    return settings, GaitPredictor(model, settings).predict(Surface("treadmill", COARSE_SPEED))
+
+
+def test_a_start_searched_on_a_coarse_mesh_ends_at_an_optimum_of_the_fine_one(refined):
+    """The coarse start's phases, then one refining phase on the fine mesh: the result lives
+    on the fine mesh and is a KKT point of its problem (solved again from itself with its
+    multipliers, IPOPT accepts it in at most one iteration)."""
+    settings, result = refined
+    m = result.measures
+    assert m["converged"], m["status"]
+    assert [p["phase"] for p in m["starts"][0]["phases"]] == [
+        "limited-memory", "exact Hessian", f"refined to {FINE_INTERVALS} intervals", "treadmill frame"]
+    assert result.half.meta["intervals"] == FINE_INTERVALS
+    assert m["iterations"] == sum(p["iterations"] for p in m["starts"][0]["phases"])
+    assert result.tracking is None
+    predictor = GaitPredictor(load_model(settings.model_file), settings)
+    again = predictor.problem("predictive", "treadmill").solve(result.surface, result.half, predictor.options)
+    assert again.success and again.iterations <= 1
+    assert again.objective == pytest.approx(m["objective"], rel=1e-6)
+
+
+def test_the_refined_optimum_is_no_costlier_than_the_direct_one(coarse_gait, refined):
+    """The speed-up keeps the optimum: the same start solved on the fine mesh directly ends no
+    more than 1 % below the refined one (the optimum issue's bar)."""
+    settings, result = refined
+    _, model, _ = coarse_gait
+    direct = GaitPredictor(model, settings.with_overrides(coarse_intervals=0)).predict(
+        Surface("treadmill", COARSE_SPEED))
+    assert direct.measures["converged"]
+    assert "refined" not in " ".join(p["phase"] for p in direct.measures["starts"][0]["phases"])
+    assert result.measures["objective"] <= 1.01 * direct.measures["objective"]
+
+
 def test_perturbed_starts_are_seeded(coarse_gait):
     """The same seed gives the same perturbed start, another seed another; the offsets are
     smooth, of about the configured rms, and leave the forward translation alone."""
@@ -136,6 +179,8 @@ def test_bad_strategies_are_refused():
     ("seed", -1, "strategy.seed must be a non-negative integer, got -1"),
     ("perturbation_deg", 0.0, "strategy.perturbation_deg must be positive, got 0.0"),
     ("polish_mu_init", 1.5, "strategy.polish_mu_init must be in (0, 1), got 1.5"),
+    ("coarse_intervals", -1, "strategy.coarse_intervals must be a non-negative integer, got -1"),
+    ("refine_mu_init", 0.0, "strategy.refine_mu_init must be in (0, 1), got 0.0"),
 ])
 def test_bad_strategy_settings_name_the_value(field, value, message):
     params = default_parameters("gait.yaml", "treadgait_gait")

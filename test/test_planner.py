@@ -325,7 +325,43 @@ def test_recorder_killed_mid_run_is_repaired_and_its_bag_validates(tmp_path, see
     assert json.loads(capsys.readouterr().out)["agrees"]
 
 
-def test_ramp_plays_the_cached_transition_without_a_jump(tmp_path, seeded):
+def ramp_protocol(tmp_path, end: float, ramp: float, steady: float, after: float, delay: float):
+    """The protocol node on a schedule from CACHED[0] m/s (for `steady` s) ramping to `end`
+    m/s over `ramp` s (then `after` s), exiting when it is done, starting `delay` s after launch."""
+    schedule = tmp_path / "schedule.yaml"
+    schedule.write_text(yaml.safe_dump({"name": "ramp", "start_speed": CACHED[0], "stages": [
+        {"speed": CACHED[0], "duration": steady}, {"speed": end, "duration": after, "ramp": ramp}]}))
+    return node("protocol", tmp_path, "-p", f"schedule_file:={schedule}", "-p", "exit_on_finish:=true",
+                "-p", f"start_delay:={delay}")
+
+
+def test_a_ramp_to_an_uncached_gait_has_its_transition_solved_once_that_gait_is(tmp_path, seeded):
+    """A stage that ramps 1.0 -> 1.15 m/s with only the 1.0 m/s gait cached: the gaits swap,
+    the log says the transition waits for the 1.15 m/s gait; once that is solved, the planner
+    solves the transition and caches it, for the next time."""
+    folder, _ = seeded
+    cache = tmp_path / "cache"
+    shutil.copytree(folder, cache)
+    planner = start_planner(tmp_path, cache, warmup_speed=CACHED[0])
+    protocol = ramp_protocol(tmp_path, 1.15, 1.0, steady=2.0, after=4.0, delay=1.0)
+    try:
+        assert protocol.wait(40.0) == 0, protocol.output()
+        planner.wait_for_output("transition 1.000 -> 1.150 m/s over 1 s not ready", timeout=5.0)
+        planner.wait_for_output("(the 1.150 m/s gait is not cached yet: solving the transition once it is)",
+                                timeout=5.0)
+        planner.wait_for_output("[planner]: playing 1.150 m/s", timeout=120.0)
+        planner.wait_for_output("both gaits of the transition 1.000 -> 1.150 m/s over 1 s are cached", timeout=5.0)
+        planner.wait_for_output("[planner]: solved the transition 1.000 -> 1.150 m/s over 1 s: Solve_Succeeded",
+                                timeout=300.0)
+    finally:
+        assert planner.stop() == 0, planner.output()
+    from treadgait_ros.planning import GaitService
+    from treadgait_ros.problems.gait_transition import SpeedRamp
+    service = GaitService.from_files(intervals=INTERVALS, cache_folder=cache)
+    assert service.cached_transition(SpeedRamp(CACHED[0], 1.15, 1.0)) is not None
+
+
+def test_ramp_plays_the_cached_transition_without_a_jump(tmp_path, seeded, capsys):
     """A stage that ramps 1.0 -> 1.3 m/s with the transition cached: the planner plays it from
     the next stride start to the 1.3 m/s gait, and the recorded /joint_states show no jump:
     between consecutive messages the joint angles move as their published speeds say (the
@@ -348,15 +384,11 @@ def test_ramp_plays_the_cached_transition_without_a_jump(tmp_path, seeded):
     transition = predict_transition(service.predictor, ramp, plans[0], plans[1])
     assert transition.measures["converged"]
     service.cache.put_transition(ramp, transition.solution, transition.measures)
-    schedule = tmp_path / "schedule.yaml"
-    schedule.write_text(yaml.safe_dump({"name": "ramp", "start_speed": CACHED[0], "stages": [
-        {"speed": CACHED[0], "duration": 3.0}, {"speed": CACHED[1], "duration": 5.0, "ramp": ramp.ramp}]}))
     bag = tmp_path / "bag"
     recorder = node("recorder", tmp_path, "--params-file", str(REPO / "config" / "recorder.yaml"),
                     "-p", f"output:={bag}", "-p", "flush_period:=0.2")
     planner = start_planner(tmp_path, cache, warmup_speed=CACHED[0])
-    protocol = node("protocol", tmp_path, "-p", f"schedule_file:={schedule}", "-p", "exit_on_finish:=true",
-                    "-p", "start_delay:=2.0")
+    protocol = ramp_protocol(tmp_path, CACHED[1], ramp.ramp, steady=3.0, after=5.0, delay=2.0)
     try:
         assert protocol.wait(40.0) == 0, protocol.output()
         planner.wait_for_output("[planner]: playing the transition 1.000 -> 1.300 m/s over 1 s", timeout=5.0)
@@ -389,3 +421,13 @@ def test_ramp_plays_the_cached_transition_without_a_jump(tmp_path, seeded):
     after = unexplained[t > t[-1] - 1.0]
     assert before.size > 40 and after.size > 40
     assert unexplained.max() <= 2.0 * max(before.max(), after.max())
+    # bag-validate finds the transition by the planner's diagnostics: one window, from before
+    # the ramp's stage began to after the ramp, with steady walking on both sides of it
+    capsys.readouterr()
+    treadgait(["bag-validate", str(bag), "--json"])
+    steps = json.loads(capsys.readouterr().out)["playback_steps"]
+    t0 = min(m.log_time_ns for m in messages) * 1e-9
+    (x,) = steps["transitions"]
+    assert x["label"] == "1.000 -> 1.300 m/s" and x["pairs"] > 40 and x["steady_pairs"] > 80
+    assert x["start_s"] < ramp_start - t0 + 1.2 and x["end_s"] > ramp_start - t0 + ramp.ramp
+    assert 0 < steps["steady_largest_step_rad"] < 0.3 and 0 < x["largest_step_rad"] < 0.3

@@ -301,3 +301,45 @@ def test_a_settled_command_waits_to_be_seen_again_so_a_stalled_feed_cannot_start
         assert [s for s, _ in fake.asked] == [1.8, 1.1]
     finally:
         assert worker.stop(5.0)
+
+
+def test_a_gait_request_stops_a_transition_solve_which_starts_again_after_it(tmp_path, solved, monkeypatch):
+    """A transition is solved only when nothing else waits: a gait requested while it solves
+    stops it, is solved first, and the transition is then solved again from the start."""
+    from treadgait_ros.planning import worker as worker_module
+    from treadgait_ros.problems.gait_transition import SpeedRamp
+
+    settings, _, result = solved
+    cache = SolutionCache(tmp_path, settings)
+    fake = FakeService(result, cache)
+    fake.release.set()
+    fake.cached, fake.predictor = (lambda surface: object()), None   # both gaits of the ramp are cached
+    runs, finish, cached = [], threading.Event(), []
+    info = type("Info", (), {"iteration": 1, "objective": 1.0, "infeasibility": 0.1})()
+
+    def transition(predictor, ramp, start, end, progress):
+        runs.append(ramp)
+        while not finish.wait(0.01):
+            if progress("transition", info):
+                return type("Result", (), {"measures": {"converged": False, "status": "User_Requested_Stop"}})()
+        return type("Result", (), {"measures": {"converged": True, "status": "Solve_Succeeded"},
+                                   "solution": result.half})()
+
+    monkeypatch.setattr(worker_module, "predict_transition", transition)
+    monkeypatch.setattr(cache, "put_transition", lambda ramp, solution, measures: cached.append(ramp))
+    plans, failures, solved_ramps = [], [], []
+    worker = SolveWorker(fake, plans.append, lambda s, m: failures.append((s, m)),
+                         on_transition=lambda ramp, measures: solved_ramps.append(ramp))
+    ramp = SpeedRamp(1.0, 1.3, 1.0)
+    worker.start()
+    try:
+        worker.request_transition(ramp)
+        assert wait_for(lambda: worker.progress.stage.startswith("transition"))
+        worker.request(belt(1.5))
+        assert wait_for(lambda: len(plans) == 1) and plans[0].speed == 1.5
+        assert wait_for(lambda: len(runs) == 2)           # started again once the gait was solved
+        assert failures == [] and cached == [] and solved_ramps == []
+        finish.set()
+        assert wait_for(lambda: solved_ramps == [ramp]) and cached == [ramp]
+    finally:
+        assert worker.stop(5.0)

@@ -1,11 +1,13 @@
 """`treadgait compile`: compile a model's gait problems to C now, so that every later process
 evaluates them compiled (collocation.compiled_functions).
 
-    treadgait compile [--config YAML] [--model FILE] [--edits YAML] [--split-belts] [--grades] [--jobs N]
+    treadgait compile [--config YAML] [--model FILE] [--edits YAML] [--split-belts] [--grades] [--transitions]
+                      [--jobs N]
 
 Builds the problems that `predict` and the planner solve with these settings (predictive on
 both surfaces; tracking too when a start begins there; the split-belt problem with
---split-belts, the graded ones with --grades) and compiles each one's cache entry that
+--split-belts, the graded ones with --grades, the speed transitions' with --transitions; every
+transition of one model and settings shares that code) and compiles each one's cache entry that
 has no compiled library yet, in the foreground, printing each as it goes. Without a C compiler
 it says so and exits 1; the solvers then run on CasADi's virtual machine.
 """
@@ -18,6 +20,7 @@ import time
 from treadgait_ros.collocation import compiled_functions
 from treadgait_ros.planning import GaitService
 from treadgait_ros.problems.gait_strategy import origin
+from treadgait_ros.problems.gait_transition import shared_transition_problem
 from treadgait_ros.problems.surface import ProblemKind, SurfaceKind
 
 
@@ -30,6 +33,8 @@ def add_parser(subparsers) -> None:
     p.add_argument("--edits", default=None, help="model edits YAML (muscle strength, mass)")
     p.add_argument("--split-belts", action="store_true", help="the split-belt problem too")
     p.add_argument("--grades", action="store_true", help="the graded problems too (--incline, incline_cmd)")
+    p.add_argument("--transitions", action="store_true",
+                   help="the speed-transition problem too (treadgait transition, ramps the planner plays)")
     p.add_argument("--jobs", type=int, default=None, help="compiler processes at once (default: one a core)")
     p.set_defaults(func=run)
 
@@ -48,9 +53,11 @@ def run(args) -> int:
     if args.grades:
         problems.update({f"{kind} {surface} graded": (kind, surface, False, True) for kind in kinds
                          for surface in SurfaceKind})
+    nlps = {label: service.predictor.problem(*key).transcription.nlp for label, key in problems.items()}
+    if args.transitions:
+        nlps["transition"] = shared_transition_problem(service.predictor).transcription.nlp
     failed, todo = 0, {}
-    for label, key in problems.items():
-        nlp = service.predictor.problem(*key).transcription.nlp
+    for label, nlp in nlps.items():
         if nlp.entry is None:
             print(f"[compile] {label}: the function cache is off ({compiled_functions.CACHE_OFF_HINT})")
             failed = 1

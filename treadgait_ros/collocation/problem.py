@@ -121,6 +121,7 @@ class OptimalControlProblem:
     tf_bounds: tuple[float, float] = (1.0, 1.0)
     tf_guess: float = 1.0
     tf_scale: float = 1.0
+    tf_unknown: bool = False   # tf an NLP unknown even when its bounds are equal (set_final_time)
     path_constraints: list[Constraint] = field(default_factory=list)
     boundary_constraints: list[Constraint] = field(default_factory=list)
     costs: list[tuple[ca.SX, str]] = field(default_factory=list)
@@ -185,8 +186,12 @@ class OptimalControlProblem:
         """Declare time-invariant unknowns; returns their symbols."""
         return self._add("parameter", names, lower, upper, scale, guess)
 
-    def set_final_time(self, value=None, *, lower=None, upper=None, guess=None, scale=None) -> None:
-        """Fix the final time (value, s) or free it within [lower, upper] s."""
+    def set_final_time(self, value=None, *, lower=None, upper=None, guess=None, scale=None,
+                       unknown: bool = False) -> None:
+        """Fix the final time (value, s) or free it within [lower, upper] s. `scale` [s] also
+        scales the derivative unknowns (default: the guess). unknown: tf stays an NLP unknown
+        (held by its bounds when they are equal), so that no duration is a constant of the
+        transcription's functions and problems of other durations share their code."""
         if value is not None:
             lo = hi = float(value)
         else:
@@ -198,6 +203,7 @@ class OptimalControlProblem:
         if not lo <= self.tf_guess <= hi:
             raise InputError(f"final time guess {self.tf_guess} outside [{lo}, {hi}]")
         self.tf_scale = float(scale) if scale is not None else max(abs(self.tf_guess), 1e-9)
+        self.tf_unknown = bool(unknown)
 
     def add_signal(self, time, values, name: str = "signal") -> ca.SX:
         """A known function of time for path expressions (a reference to track, say): samples
@@ -343,7 +349,7 @@ class OptimalControlProblem:
     @property
     def free_final_time(self) -> bool:
         """True when tf is an unknown."""
-        return self.tf_bounds[0] < self.tf_bounds[1]
+        return self.tf_bounds[0] < self.tf_bounds[1] or self.tf_unknown
 
     # what a transcription reads -------------------------------------------------------------
     def der_symbol(self, name: str) -> ca.SX:

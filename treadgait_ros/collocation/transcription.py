@@ -135,8 +135,8 @@ class Transcription:
         return {
             "X": state_scale,
             "U": np.array([v.scale for v in self.controls]),
-            # derivative variables scaled by state scale per unit of the time guess
-            "XD": der_scale / max(self.ocp.tf_guess, 1e-9),
+            # derivative variables scaled by state scale per unit of the time scale
+            "XD": der_scale / self.ocp.tf_scale,
             "P": np.array([v.scale for v in self.params]),
             "TF": np.array([self.ocp.tf_scale]) if self.ocp.free_final_time else np.zeros(0),
         }

@@ -28,7 +28,8 @@ and at `playback_rate` the gait playing (the last good one while a solve runs; p
   grf/markers         visualization_msgs/MarkerArray, each foot's GRF as an arrow from its centre
                       of pressure (0.5 m a body weight; deleted in swing)
 once: tf_static (fixed joints) and robot_description (URDF of the model), both latched;
-at `status_rate`: diagnostics diagnostic_msgs/DiagnosticArray with the solver's progress.
+at `status_rate`: diagnostics diagnostic_msgs/DiagnosticArray with the solver's progress and
+what plays (key `playing`: GaitPlayback.playing; bag-validate finds the transitions by it).
 
 Parameters `intervals`, `tolerance` and `speed_limits` (defaults: the gait settings') change at
 run time: a change is checked like the settings file and applied from the next solve, or refused
@@ -135,6 +136,7 @@ class PlannerNode(Node):
         self._waiters: dict[int, list] = {}      # speed key -> [[threading.Event, plan or message]]
         self._lock = threading.Lock()
         self.stage = None                        # (stage, repeat) of the last protocol status
+        self._wanted: list[SpeedRamp] = []       # ramps met before their end gait was cached
         self.worker = SolveWorker(self.service, self._on_plan, self._on_failure, self._on_progress,
                                   self._on_transition)
         self.add_on_set_parameters_callback(self._on_set_parameters)
@@ -239,9 +241,13 @@ class PlannerNode(Node):
             queued = end is not None
             if queued:
                 self.worker.request_transition(ramp)
+            else:
+                with self._lock:
+                    self._wanted += [] if ramp in self._wanted else [ramp]
             self.get_logger().info(f"transition {label} not ready: the gaits swap once the ramp's commands settle"
                                    + ("; solving it for the next time" if queued else
-                                      f" (the {ramp.end:.3f} m/s gait is not cached yet)"))
+                                      f" (the {ramp.end:.3f} m/s gait is not cached yet: solving the transition "
+                                      "once it is)"))
             return
         now = time.monotonic()
         begins = self.playback.transition(transition, end, now)
@@ -347,6 +353,18 @@ class PlannerNode(Node):
         else:
             self._adopt(plan)   # the commanded gait, or at least more recent than the one playing
         self._resolve(plan.surface, plan)
+        self._request_wanted()
+
+    def _request_wanted(self) -> None:
+        """Queue the transitions met before their end gait was cached, once both gaits are."""
+        with self._lock:
+            ready = [r for r in self._wanted if self.service.cached(Surface(SurfaceKind.TREADMILL, r.start))
+                     and self.service.cached(Surface(SurfaceKind.TREADMILL, r.end))]
+            self._wanted = [r for r in self._wanted if r not in ready]
+        for ramp in ready:
+            self.get_logger().info(f"both gaits of the transition {ramp.start:.3f} -> {ramp.end:.3f} m/s over "
+                                   f"{ramp.ramp:g} s are cached: solving it for the next time")
+            self.worker.request_transition(ramp)
 
     def _on_failure(self, surface, message: str) -> None:
         what = surface.belts_label if isinstance(surface, Surface) else \
@@ -462,7 +480,7 @@ class PlannerNode(Node):
             DiagnosticStatus.ERROR if self.last_error else DiagnosticStatus.OK)
         values = {"state": p.state, "target_speed_mps": None if self.target is None else self.target.speed,
                   "target_right_belt_speed_mps": None if self.target is None else self.target.side_speed("r"),
-                  "target_grade_deg": self.grade, "playing_speed_mps": playing,
+                  "target_grade_deg": self.grade, "playing_speed_mps": playing, "playing": self.playback.playing,
                   "solving_speed_mps": p.speed, "stage": p.stage, "iteration": p.iteration,
                   "objective": p.objective, "infeasibility": p.infeasibility, "elapsed_s": p.elapsed_s,
                   "guess_speed_mps": p.guess_speed, "solved": self.solved,

@@ -23,6 +23,7 @@ import numpy as np
 
 from treadgait_ros.errors import InputError
 from treadgait_ros.planning.plan import GaitPlan
+from treadgait_ros.metrics.playback_steps import GAIT_PREFIX, TRANSITION_PREFIX
 from treadgait_ros.problems.gait_structure import gait_structure
 from treadgait_ros.problems.surface import Surface, SurfaceKind
 from treadgait_ros.models.naming import speed_path
@@ -147,6 +148,16 @@ class GaitPlayback:
         """Belt speed [m/s] of the gait playing (split belts: the left's; None: rest pose)."""
         surface = self.surface
         return None if surface is None else surface.speed
+
+    @property
+    def playing(self) -> str:
+        """What plays: 'transition <from> -> <to> m/s' (also while it waits for the stride
+        start), 'gait <belts label>', or '' (the rest pose)."""
+        with self._lock:
+            segment = self._next or (self._loop if isinstance(self._loop, _Segment) else None)
+            if segment is not None:
+                return f"{TRANSITION_PREFIX}{segment.ramp.start:.3f} -> {segment.ramp.end:.3f} m/s"
+            return f"{GAIT_PREFIX}{self._loop.surface.belts_label}" if self._loop else ""
 
     @property
     def in_transition(self) -> bool:

@@ -1,7 +1,8 @@
 """What a bag of a planner run holds, recomputed: every GaitSolution through the GaitService
 (planning.gait_service.from_message), the treadmill commands (tied belts, each belt, grade)
 and the played vertical GRFs over time, and whether each stage's gait came in time
-(metrics.stage_timing).
+(metrics.stage_timing); the played joint angles against what the planner said it played, for
+the steps at transitions (metrics.playback_steps).
 
 Topics are those of one suite's namespace: given, or the one namespace whose gait/solution the
 bag holds. Times in s since the recording's first message, speeds m/s, GRFs in body weights.
@@ -16,9 +17,11 @@ import numpy as np
 from treadgait_ros.errors import InputError
 from treadgait_ros.metrics.asymmetry import SIDE_MEASURES
 from treadgait_ros.metrics.gait import GAIT_MEASURES
+from treadgait_ros.metrics.playback_steps import PlaybackSteps, playback_steps
 from treadgait_ros.metrics.stage_timing import StageTiming, stage_timing
-from treadgait_ros.graph import (BELT_SPEED_TOPIC, GRF_TOPICS, INCLINE_TOPIC, SIDE_BELT_SPEED_TOPICS, SOLUTION_TOPIC,
-                                 qualified)
+from treadgait_ros.graph import (BELT_SPEED_TOPIC, DIAGNOSTICS_TOPIC, GRF_TOPICS, INCLINE_TOPIC, JOINT_STATES_TOPIC,
+                                 SIDE_BELT_SPEED_TOPICS, SOLUTION_TOPIC, qualified)
+from treadgait_ros.models.naming import coordinate_kinds
 from treadgait_ros.planning.gait_service import FEET, GaitService, RecordedGait
 from treadgait_ros.recording.reader import BagReader
 from treadgait_ros.recording.typestore import bag_typestore
@@ -29,7 +32,8 @@ class RecordedRun:
     """A recorded run: its namespace, each solution recomputed with its receive time [s], the
     commanded (left) belt speed and played vertical GRF per foot as [(t [s], value)], stage
     timing, and the bag's messages with the typestore that decodes them (read once, for the
-    plots)."""
+    plots); the joint-angle steps of the playback (None: no joint_states or no planner
+    diagnostics saying what played)."""
 
     namespace: str
     gaits: list[tuple[float, RecordedGait]]
@@ -38,6 +42,7 @@ class RecordedRun:
     stages: list[StageTiming]
     messages: list
     store: object
+    steps: PlaybackSteps | None = None
 
     @property
     def topics(self) -> set[str]:
@@ -70,6 +75,9 @@ def read_run(bag: Path, service: GaitService, namespace: str | None = None) -> R
     sets = {qualified(BELT_SPEED_TOPIC, ns): (0, 1), qualified(SIDE_BELT_SPEED_TOPICS["l"], ns): (0,),
             qualified(SIDE_BELT_SPEED_TOPICS["r"], ns): (1,), qualified(INCLINE_TOPIC, ns): (2,)}
     grf = {qualified(topic, ns): foot for foot, topic in GRF_TOPICS.items()}
+    joints_topic, diagnostics = qualified(JOINT_STATES_TOPIC, ns), qualified(DIAGNOSTICS_TOPIC, ns)
+    kinds = coordinate_kinds(service.model)
+    samples, reports = [], []
     if not any(m.topic == solution for m in messages):
         raise InputError(f"bag '{bag}': no {solution} message")
     t0 = min(m.log_time_ns for m in messages) * 1e-9
@@ -93,9 +101,29 @@ def read_run(bag: Path, service: GaitService, namespace: str | None = None) -> R
                 triples.append((t, tuple(latest)))
         elif m.topic in grf:
             vertical[grf[m.topic]].append((t, store.deserialize_cdr(m.data, m.type_name).wrench.force.z / weight))
+        elif m.topic == joints_topic:
+            msg = store.deserialize_cdr(m.data, m.type_name)
+            samples.append((_stamp(msg) - t0, {n: p for n, p in zip(msg.name, msg.position)
+                                               if kinds.get(n) == "rotational"}))
+        elif m.topic == diagnostics:
+            msg = store.deserialize_cdr(m.data, m.type_name)
+            for status in msg.status:
+                playing = [v.value for v in status.values if v.key == "playing"]
+                if playing:
+                    reports.append((_stamp(msg) - t0, playing[0]))
     solved = [(t, (g.surface.speed, g.surface.side_speed("r"), g.surface.grade_deg)) for t, g in gaits]
+    steps = None
+    if samples and reports:
+        names = sorted(samples[0][1])
+        steps = playback_steps([t for t, _ in samples], [[q.get(n, np.nan) for n in names] for _, q in samples],
+                               sorted(reports))
     return RecordedRun(ns, gaits, commands, vertical, stage_timing(triples, solved),
-                       messages, store)
+                       messages, store, steps)
+
+
+def _stamp(msg) -> float:
+    """A stamped message's header time [s]."""
+    return msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
 
 
 def compare(gait: RecordedGait, rtol: float, atol: float) -> list[tuple[str, float, float | None, bool]]:

@@ -100,7 +100,8 @@ class SolveWorker:
                 self._lock.notify_all()
 
     def request_transition(self, ramp: SpeedRamp) -> None:
-        """Solve the transition of a ramp between two cached tied gaits, when nothing else waits."""
+        """Solve the transition of a ramp between two cached tied gaits, when nothing else waits;
+        a gait requested meanwhile stops it, and it is solved again from the start after that."""
         with self._lock:
             if ramp not in self._transitions:
                 self._transitions.append(ramp)
@@ -195,12 +196,16 @@ class SolveWorker:
             self._set(Progress("solving", ramp.end, "transition", guess_speed=ramp.start,
                                surface=Surface(SurfaceKind.TREADMILL, ramp.end)))
 
+        preempted = []
+
         def report(stage, info):
             with self._lock:
                 self._set(replace(self._progress, stage=f"transition: {stage}", iteration=info.iteration,
                                   objective=info.objective, infeasibility=info.infeasibility,
                                   elapsed_s=time.monotonic() - self._started))
-                return self._stopping
+                if self._command is not None or self._kept:
+                    preempted.append(True)   # a gait is wanted: it goes first
+                return self._stopping or bool(preempted)
 
         try:
             result = predict_transition(service.predictor, ramp, plans[0], plans[1], report)
@@ -211,7 +216,9 @@ class SolveWorker:
             error = str(err)
         with self._lock:
             self._set(Progress())
-        if self._stopping:
+            if preempted and not self._stopping and ramp not in self._transitions:
+                self._transitions.insert(0, ramp)   # solved again from the start once nothing else waits
+        if self._stopping or preempted:
             return
         if error is not None:
             self.on_failure(ramp, f"transition: {error}")

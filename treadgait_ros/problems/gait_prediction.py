@@ -24,7 +24,7 @@ from treadgait_ros.problems.gait_cycle import change_frame, full_stride, perturb
 from treadgait_ros.problems.gait_problem import predictive_problem, split_belt_problem, tracking_problem
 from treadgait_ros.problems.surface import ProblemKind, Surface, SurfaceKind
 from treadgait_ros.problems.gait_settings import GaitSettings
-from treadgait_ros.problems.gait_strategy import choose, converged, descend, origin
+from treadgait_ros.problems.gait_strategy import choose, converged, descend, origin, refine
 from treadgait_ros.problems.gait_structure import SIDES, GaitStructure, gait_structure
 from treadgait_ros.models.metabolics import basal_rate
 from treadgait_ros.models.naming import activation_path, control_path, speed_path, value_path
@@ -247,30 +247,36 @@ class GaitPredictor:
             self._reference = read_sto(self.settings.reference_file)
         return self._reference
 
-    def problem(self, kind: ProblemKind, surface_kind: SurfaceKind, split: bool = False, graded: bool = False):
+    def problem(self, kind: ProblemKind, surface_kind: SurfaceKind, split: bool = False, graded: bool = False,
+                intervals: int | None = None):
         """The built problem of a kind for a kind of surface (split: the split-belt one;
-        graded: the one with the grade as a parameter, gait_problem)."""
-        key = (ProblemKind(kind), SurfaceKind.parse(surface_kind), bool(split), bool(graded))
+        graded: the one with the grade as a parameter, gait_problem), on the settings' mesh or
+        on one of `intervals`."""
+        intervals = self.settings.intervals if intervals is None else int(intervals)
+        key = (ProblemKind(kind), SurfaceKind.parse(surface_kind), bool(split), bool(graded), intervals)
         if key not in self._problems:
+            settings = self.settings if intervals == self.settings.intervals else \
+                self.settings.with_overrides(intervals=intervals)
             if split:
-                self._problems[key] = split_belt_problem(self.model, self.settings, graded)
+                self._problems[key] = split_belt_problem(self.model, settings, graded)
             elif key[0] == ProblemKind.TRACKING:
-                self._problems[key] = tracking_problem(self.model, self.settings, surface_kind, self.reference, graded)
+                self._problems[key] = tracking_problem(self.model, settings, surface_kind, self.reference, graded)
             else:
-                self._problems[key] = predictive_problem(self.model, self.settings, surface_kind, graded)
+                self._problems[key] = predictive_problem(self.model, settings, surface_kind, graded)
         return self._problems[key]
 
     def build_time_s(self) -> float:
         """s spent so far building this predictor's problems, their derivatives and solvers."""
         return sum(p.build_time_s for p in self._problems.values())
 
-    def track(self, surface: Surface, progress=None) -> Solution:
+    def track(self, surface: Surface, progress=None, intervals: int | None = None) -> Solution:
         """The tracking solution, solved in the frame of settings.solve_frame at surface.speed
-        and moved onto `surface`."""
+        (on the settings' mesh or one of `intervals`) and moved onto `surface`."""
         frame = replace(surface, kind=self.settings.solve_frame)
         start = reference_guess(self.model, self.reference, self.structure,
                                 treadmill=frame.kind == SurfaceKind.TREADMILL)
-        tracking = self.problem(ProblemKind.TRACKING, frame.kind, graded=bool(frame.grade_deg)).solve(
+        tracking = self.problem(ProblemKind.TRACKING, frame.kind, graded=bool(frame.grade_deg),
+                                intervals=intervals).solve(
             frame, start, self.options, progress)
         return tracking if frame.kind == surface.kind else \
             to_surface(tracking, self.model, self.structure, surface)
@@ -282,7 +288,9 @@ class GaitPredictor:
         settings.solve_frame; the chosen optimum is then moved into the requested frame and
         polished there with the exact Hessian (a change of frame keeps an optimum optimal, so
         this takes 0 iterations when it is one), so treadmill and overground reach one optimum.
-        progress(stage, IterationInfo); the measures carry every start's outcome. The speed is
+        Cold starts (and their tracking) are solved on settings.coarse_mesh when there is one, and
+        each is refined on the full mesh (gait_strategy.refine); the result then carries no
+        tracking solution. progress(stage, IterationInfo); the measures carry every start's outcome. The speed is
         taken as it is: requests are checked against the limits once, by planning.GaitService.
         Split belts: _predict_split."""
         if surface.split:
@@ -294,10 +302,12 @@ class GaitPredictor:
         built = self.build_time_s()
         frame = replace(surface, kind=self.settings.solve_frame)
         starts = self.settings.starts if guess is None else self.settings.warm_starts
+        # cold starts look on the coarse mesh; each of their optima is refined on this one
+        coarse = self.settings.coarse_mesh if guess is None else None
         tracking = None
         origins = {"guess": guess}
         if any(origin(name) == "tracking" for name in starts):
-            tracking = origins["tracking"] = self.track(frame, report(f"tracking ({frame.kind})"))
+            tracking = origins["tracking"] = self.track(frame, report(f"tracking ({frame.kind})"), coarse)
         if any(origin(name) in ("reference", "perturbed") for name in starts):
             # walking over the ground (belt velocity 0, as its empty meta says): to_surface
             # moves it into the frame of the solve
@@ -305,6 +315,7 @@ class GaitPredictor:
                                                    treadmill=False)
         graded = bool(surface.grade_deg)
         problem = self.problem(ProblemKind.PREDICTIVE, frame.kind, graded=graded)
+        search = self.problem(ProblemKind.PREDICTIVE, frame.kind, graded=graded, intervals=coarse)
         outcomes, drawn = [], 0
         for name in starts:
             begin, seed = origins.get(origin(name)), None
@@ -312,11 +323,15 @@ class GaitPredictor:
                 seed, drawn = self.settings.seed + drawn, drawn + 1
                 begin = perturbed(origins["reference"], self.model, self.structure,
                                   np.random.default_rng(seed), np.deg2rad(self.settings.perturbation_deg))
-            outcome = descend(problem, frame, to_surface(begin, self.model, self.structure, frame),
+            outcome = descend(search, frame, to_surface(begin, self.model, self.structure, frame),
                               name, self.options, report, self.settings.limited_memory_iterations,
                               self.settings.polish_mu_init)
+            if coarse:
+                refine(outcome, problem, frame, self.options, self.settings.refine_mu_init, report)
             outcome.seed = seed
             outcomes.append(outcome)
+        if coarse:
+            tracking = None   # solved on the coarse mesh: not a result of this one
         chosen = choose(outcomes)
         half = chosen.solution
         if frame.kind != surface.kind:

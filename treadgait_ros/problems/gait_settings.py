@@ -55,6 +55,8 @@ class GaitSettings:
     limited_memory_iterations: int = 150
     seed: int = 0
     polish_mu_init: float = 1e-7
+    coarse_intervals: int = 0       # cold starts solved on this mesh, then refined (0: on `intervals`)
+    refine_mu_init: float = 1e-8
     perturbation_deg: float = 3.0
     cost_weights: dict = field(default_factory=lambda: {"effort": 1.0})
     passive_torques: bool = False   # add the passive joint torques to the dynamics
@@ -66,6 +68,11 @@ class GaitSettings:
         out = replace(self, **{k: v for k, v in changes.items() if v is not None})
         out.check()
         return out
+
+    @property
+    def coarse_mesh(self) -> int | None:
+        """Intervals of the mesh cold starts are solved on, when coarser than `intervals`."""
+        return self.coarse_intervals if 0 < self.coarse_intervals < self.intervals else None
 
     def check(self) -> None:
         """InputError naming the first bad value."""
@@ -95,6 +102,11 @@ class GaitSettings:
             raise InputError(f"strategy.perturbation_deg must be positive, got {self.perturbation_deg!r}")
         if not (np.isfinite(self.polish_mu_init) and 0 < self.polish_mu_init < 1):
             raise InputError(f"strategy.polish_mu_init must be in (0, 1), got {self.polish_mu_init!r}")
+        if isinstance(self.coarse_intervals, bool) or not isinstance(self.coarse_intervals, (int, np.integer)) \
+                or self.coarse_intervals < 0:
+            raise InputError(f"strategy.coarse_intervals must be a non-negative integer, got {self.coarse_intervals!r}")
+        if not (np.isfinite(self.refine_mu_init) and 0 < self.refine_mu_init < 1):
+            raise InputError(f"strategy.refine_mu_init must be in (0, 1), got {self.refine_mu_init!r}")
         object.__setattr__(self, "solve_frame", SurfaceKind.parse(self.solve_frame, "strategy.solve_frame"))
         for term, weight in self.cost_weights.items():
             if term not in COST_TERMS:
@@ -178,6 +190,8 @@ def load_gait_settings(params: dict | None = None) -> GaitSettings:
             limited_memory_iterations=int(params["strategy"]["limited_memory_iterations"]),
             seed=int(params["strategy"]["seed"]),
             polish_mu_init=float(params["strategy"]["polish_mu_init"]),
+            coarse_intervals=int(params["strategy"]["coarse_intervals"]),
+            refine_mu_init=float(params["strategy"]["refine_mu_init"]),
             perturbation_deg=float(params["strategy"]["perturbation_deg"]),
             cost_weights={str(k): float(v) for k, v in params["cost"].items()},
             passive_torques=bool(params["passive_torques"]["enabled"]),

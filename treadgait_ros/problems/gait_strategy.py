@@ -13,6 +13,10 @@ A start names where it begins (its origin) and how it descends (config/gait.yaml
 At 50 Radau intervals (2026-12-16) the limited-memory descent from the reference, capped at 150
 iterations, then polished with mu_init 1e-7, reached 0.00417 / 0.0137 / 0.0322 at 0.7 / 1.2 /
 1.8 m/s, where the exact descent from the tracking solution ended at 0.0415 / 0.0376 / 0.0535.
+With `coarse_intervals` set, a cold start's origin and phases are solved on that coarser mesh
+and the start ends with one more exact phase on the full mesh (`refine`): the coarse optimum
+interpolated, the barrier parameter first at `refine_mu_init`. From 20 onto 50 intervals this
+takes a fifth of the time and ends 0.5-4.7 % cheaper (config/gait.yaml).
 Nothing is random but the perturbed starts, and those are seeded: the same inputs and seed give
 the same answer.
 """
@@ -117,6 +121,19 @@ def descend(problem, surface, start: Solution, name: str, options: SolverOptions
         exact = replace(options, extra={**options.extra, "mu_init": float(polish_mu_init)})
     outcome.run_phase("exact Hessian", problem, surface, outcome.solution, exact, report)
     return outcome
+
+
+def refine(outcome: StartOutcome, problem, surface, options: SolverOptions, mu_init: float,
+           report) -> Solution:
+    """A start's last solution, solved on a coarser mesh, carried onto `problem`'s mesh: the
+    exact descent from it interpolated there (no multipliers carry over a mesh change), the
+    barrier parameter first at mu_init, as the start's last phase. At 50 intervals from 20
+    (2026-12-18), mu_init 1e-8: 11 / 25 / 15 iterations at 0.7 / 1.2 / 1.8 m/s, to optima
+    4.7 / 1.7 / 0.5 % cheaper than the same start's directly on 50 intervals."""
+    intervals = len(problem.transcription.h)
+    exact = replace(options, extra={**options.extra, "mu_init": float(mu_init)})
+    return outcome.run_phase(f"refined to {intervals} intervals", problem, surface, outcome.solution,
+                             exact, report)
 
 
 def converged(outcomes: list[StartOutcome]) -> list[StartOutcome]:

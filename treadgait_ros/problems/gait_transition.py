@@ -15,7 +15,10 @@ with a free duration the cost per distance drove tf to its upper bound (0.7 -> 1
 of v for tf >= S). The mesh has settings.intervals intervals per step.
 
 V0, V1, S and the grade are NLP parameters, and the end states are bounds, so every transition
-of one model and settings shares one point function (and its compiled code).
+of one model and settings shares one point function (and its compiled code). It is solved on
+the full mesh: searched on the strategy's coarse mesh and refined (as cold predictions are), the
+0.7 -> 1.2 m/s transition over 2 s took 235 coarse iterations and more than 340 refining ones
+(2026-12-18).
 """
 from __future__ import annotations
 
@@ -27,7 +30,7 @@ import numpy as np
 from treadgait_ros.collocation import Method, NlpSolver, OptimalControlProblem, Solution, SolverOptions, Transcription
 from treadgait_ros.errors import InputError
 from treadgait_ros.models.naming import activation_path, speed_path, value_path
-from treadgait_ros.problems.gait_cycle import chain_steps, mirrored_name
+from treadgait_ros.problems.gait_cycle import chain_steps, mirrored_name, reference_guess
 from treadgait_ros.problems.gait_problem import GRADE, GRADE_LIMIT, add_costs_per_distance, declare_gait_dynamics
 from treadgait_ros.problems.gait_settings import GaitSettings
 from treadgait_ros.problems.gait_structure import GaitStructure, gait_structure
@@ -117,10 +120,10 @@ class TransitionProblem:
 
 
 def transition_problem(model, settings: GaitSettings, ramp: SpeedRamp, start_gait: Solution,
-                       end_gait: Solution, steps: int) -> TransitionProblem:
+                       end_gait: Solution, steps: int, intervals: int | None = None) -> TransitionProblem:
     """The transition from the first sample of `start_gait` (a half cycle at ramp.start, belt
     frame) to that of `end_gait` (at ramp.end), mirrored when `steps` is odd, in the duration
-    of its steps (step_duration)."""
+    of its steps (step_duration), on `intervals` (default settings.intervals) a step."""
     structure = gait_structure(model)
     ocp = OptimalControlProblem("gait transition treadmill")
     v0 = ocp.add_parameters([START_SPEED], 0.0, np.inf, guess=1.0)
@@ -133,10 +136,20 @@ def transition_problem(model, settings: GaitSettings, ramp: SpeedRamp, start_gai
     last.pop(value_path(model, structure.forward_coordinate))   # free: the body may drift on the belt
     q, qd, a, e, u, passive = declare_gait_dynamics(model, settings, ocp, structure, belt_velocity, grade,
                                                     initial=first, final=last)
-    ocp.set_final_time(step_duration(steps, start_gait.duration, end_gait.duration))
+    # held by its bounds, an unknown scaled by 1 s: the point function holds no duration
+    ocp.set_final_time(step_duration(steps, start_gait.duration, end_gait.duration), scale=1.0, unknown=True)
     add_costs_per_distance(model, settings, ocp, (q, qd, a, e, u, passive), v1 * ocp.tf - (v1 - v0) * ramp_time / 2)
-    method = Method(settings.scheme, settings.intervals * steps)
+    method = Method(settings.scheme, (intervals or settings.intervals) * steps)
     return TransitionProblem(ocp, Transcription(ocp, method), steps)
+
+
+def shared_transition_problem(predictor) -> TransitionProblem:
+    """A small transition problem (one interval a step, the reference motion at both ends):
+    its point function is every transition's of the predictor's model and settings, so
+    compiling it (`treadgait compile --transitions`) compiles theirs."""
+    reference = reference_guess(predictor.model, predictor.reference, predictor.structure, treadmill=True)
+    return transition_problem(predictor.model, predictor.settings, SpeedRamp(1.0, 1.0, 1.0), reference, reference,
+                              2, intervals=1)
 
 
 def transition_guess(model, structure: GaitStructure, start_gait: Solution, end_gait: Solution,
