@@ -277,13 +277,19 @@ def wait_for(predicate, timeout: float = 10.0) -> bool:
     return bool(predicate())
 
 
-def test_a_settled_command_waits_to_be_seen_again_so_a_stalled_feed_cannot_start_a_stale_one(tmp_path, solved):
+def released_worker(tmp_path, solved):
+    """(fake service answering at once, plans the worker produced, the started worker)."""
     settings, _, result = solved
     fake = FakeService(result, SolutionCache(tmp_path, settings))
     fake.release.set()
     plans = []
     worker = SolveWorker(fake, plans.append, lambda s, m: None)
     worker.start()
+    return fake, plans, worker
+
+
+def test_a_settled_command_waits_to_be_seen_again_so_a_stalled_feed_cannot_start_a_stale_one(tmp_path, solved):
+    fake, plans, worker = released_worker(tmp_path, solved)
     try:
         worker.request(belt(1.5), settle=0.2)        # mid-ramp; then the feed stalls for 0.3 s
         time.sleep(0.3)
@@ -341,5 +347,17 @@ def test_a_gait_request_stops_a_transition_solve_which_starts_again_after_it(tmp
         assert failures == [] and cached == [] and solved_ramps == []
         finish.set()
         assert wait_for(lambda: solved_ramps == [ramp]) and cached == [ramp]
+    finally:
+        assert worker.stop(5.0)
+
+
+def test_a_pending_command_is_solved_at_its_latest_value(tmp_path, solved):
+    """A ramp's last command (1.1996 m/s) and its end (1.2 m/s) are one cache entry: the solve
+    is at the value seen last, the one the entry and its measures then stand for."""
+    fake, plans, worker = released_worker(tmp_path, solved)
+    try:
+        worker.request(belt(1.1996), settle=0.1)
+        worker.confirm(belt(1.2))
+        assert wait_for(lambda: len(plans) == 1) and fake.asked == [(1.2, False)]
     finally:
         assert worker.stop(5.0)

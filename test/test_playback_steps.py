@@ -57,3 +57,11 @@ def test_a_late_tick_is_left_out():
     late = np.delete(np.arange(t.size), [300, 301, 302])   # 60 ms without a sample, in steady walking
     steps = playback_steps(t[late], q[late], reports)
     assert steps.steady_largest_step_rad < 0.08
+
+
+def test_a_late_report_does_not_split_a_transition():
+    t, q, reports = played()
+    late = [r for r in reports if not 5.0 < r[0] < 6.5]   # the status timer stalled for 2 s
+    steps = playback_steps(t, q, late)
+    (x,) = steps.transitions
+    assert x.start_s == 3.5 and x.end_s == 8.0

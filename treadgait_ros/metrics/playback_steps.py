@@ -56,17 +56,18 @@ def _period(reports) -> float:
 
 
 def _windows(reports: list[tuple[float, str]]) -> list[tuple[str, float, float]]:
-    """(label, start, end) [s] of each run of transition reports, widened by a report period."""
+    """(label, start, end) [s] of each run of consecutive reports of one transition (however
+    late a report came: a stalled status timer does not split it), widened by a report period."""
     period = _period(reports)
-    out = []
+    out, previous = [], None
     for t, text in reports:
-        if not text.startswith(TRANSITION_PREFIX):
-            continue
-        label = text[len(TRANSITION_PREFIX):]
-        if out and out[-1][0] == label and t - out[-1][2] <= 1.5 * period + 1e-9:
-            out[-1] = (label, out[-1][1], t)
-        else:
-            out.append((label, t, t))
+        if text.startswith(TRANSITION_PREFIX):
+            label = text[len(TRANSITION_PREFIX):]
+            if previous == text:
+                out[-1] = (label, out[-1][1], t)
+            else:
+                out.append((label, t, t))
+        previous = text
     return [(label, a - period, b + period) for label, a, b in out]
 
 

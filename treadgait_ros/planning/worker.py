@@ -93,9 +93,14 @@ class SolveWorker:
 
     def confirm(self, surface) -> None:
         """A command of this surface (or tied level speed [m/s]) was seen again: if it is the
-        pending one (to the cache's resolution), it may start once its settle time has passed."""
+        pending one (to the cache's resolution), it may start once its settle time has passed,
+        and it is solved at this latest value (a ramp's last commands differ from its end by
+        less than the resolution: 1.199992 m/s stood for 1.2 in the cache and the GaitSolution's
+        recomputed measures)."""
         with self._lock:
             if self._command is not None and surface_key(self._command[0]) == surface_key(surface):
+                if isinstance(surface, Surface):
+                    self._command = (surface, *self._command[1:])
                 self._confirmed = time.monotonic()
                 self._lock.notify_all()
 
