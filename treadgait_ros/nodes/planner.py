@@ -234,7 +234,7 @@ class PlannerNode(Node):
             ramp = SpeedRamp(playing.speed, self.service.settings.check_speed(msg.target_speed), float(msg.ramp))
         except InputError:
             return   # the stage's command is refused (and logged) on its topic
-        label = f"{ramp.start:.3f} -> {ramp.end:.3f} m/s over {ramp.ramp:g} s"
+        label = ramp.label
         end = self.service.cached(Surface(SurfaceKind.TREADMILL, ramp.end))
         transition = self.service.cached_transition(ramp) if end is not None else None
         if transition is None:
@@ -257,7 +257,7 @@ class PlannerNode(Node):
                                f"then {end.surface.belts_label}")
 
     def _on_transition(self, ramp: SpeedRamp, measures: dict) -> None:
-        self.get_logger().info(f"solved the transition {ramp.start:.3f} -> {ramp.end:.3f} m/s over {ramp.ramp:g} s: "
+        self.get_logger().info(f"solved the transition {ramp.label}: "
                                f"{measures['status']}, {measures['iterations']} iterations, "
                                f"{measures['solve_time_s']:.1f} s; cached")
 
@@ -357,18 +357,17 @@ class PlannerNode(Node):
 
     def _request_wanted(self) -> None:
         """Queue the transitions met before their end gait was cached, once both gaits are."""
+        cache = self.service.cache   # membership only: the entries are read when the transition is solved
         with self._lock:
-            ready = [r for r in self._wanted if self.service.cached(Surface(SurfaceKind.TREADMILL, r.start))
-                     and self.service.cached(Surface(SurfaceKind.TREADMILL, r.end))]
+            ready = [r for r in self._wanted if cache is not None and all(
+                Surface(SurfaceKind.TREADMILL, v) in cache for v in (r.start, r.end))]
             self._wanted = [r for r in self._wanted if r not in ready]
         for ramp in ready:
-            self.get_logger().info(f"both gaits of the transition {ramp.start:.3f} -> {ramp.end:.3f} m/s over "
-                                   f"{ramp.ramp:g} s are cached: solving it for the next time")
+            self.get_logger().info(f"both gaits of the transition {ramp.label} are cached: solving it for the next time")
             self.worker.request_transition(ramp)
 
     def _on_failure(self, surface, message: str) -> None:
-        what = surface.belts_label if isinstance(surface, Surface) else \
-            f"{surface.start:.3f} -> {surface.end:.3f} m/s over {surface.ramp:g} s"
+        what = surface.belts_label if isinstance(surface, Surface) else surface.label
         self.last_error = f"{what}: {message}"
         self.get_logger().error(f"solve at {self.last_error}; keeping the current gait")
         if isinstance(surface, Surface):

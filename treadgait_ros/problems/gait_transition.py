@@ -55,6 +55,11 @@ class SpeedRamp:
         if not (np.isfinite(self.ramp) and self.ramp > 0):
             raise InputError(f"ramp time must be a positive number of s, got {self.ramp!r}")
 
+    @property
+    def label(self) -> str:
+        """'0.700 -> 1.200 m/s over 2 s' (logs and reports)."""
+        return f"{self.start:.3f} -> {self.end:.3f} m/s over {self.ramp:g} s"
+
     def speed(self, t):
         """Belt speed [m/s] at t [s] (numbers or arrays)."""
         x = np.clip(np.asarray(t, dtype=float) / self.ramp, 0.0, 1.0)
