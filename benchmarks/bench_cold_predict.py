@@ -11,8 +11,9 @@ machine has compiled them) and once more on CasADi's virtual machine (TREADGAIT_
 Prints, for each: wall time, peak resident memory of the process (getrusage of the
 child), IPOPT iterations of tracking and prediction, solver builds, objective and step; then
 the ratios baseline / ours. Then a warm re-solve of ours at --warm-speed from our cold result
-(`--guess`), as a fraction of our cold wall time (whole processes, and builds plus solves: what a
-running planner pays), and its objective against a cold prediction at --warm-speed.
+(`--guess`), as a fraction of our cold wall time (whole processes, and builds plus solves), and
+its objective against a cold prediction at --warm-speed; and both in one running process (what
+a planner pays: its problems built by the cold solve, no files).
 """
 from __future__ import annotations
 
@@ -83,6 +84,28 @@ def run_predict(source: Path, out: Path, speed: float, mesh: int, guess: Path | 
     return measures
 
 
+def in_running_process(speed: float, warm_speed: float, mesh: int) -> dict:
+    """What a running planner pays: a process that solves `speed` cold (building its problems)
+    and then `warm_speed` warm from that result, both timed in it (s), as GaitService.predict
+    calls (no files, no figures); its peak resident memory (MB)."""
+    probe = ("import json, sys, time\n"
+             "from treadgait_ros.planning import GaitService\n"
+             "service = GaitService.from_files(intervals=int(sys.argv[3]))\n"
+             "t = time.perf_counter()\n"
+             "cold = service.predict(service.surface(float(sys.argv[1])))\n"
+             "cold_s, t = time.perf_counter() - t, time.perf_counter()\n"
+             "warm = service.predict(service.surface(float(sys.argv[2])), cold.half)\n"
+             "warm_s = time.perf_counter() - t\n"
+             "print(json.dumps({'cold_s': cold_s, 'warm_s': warm_s, 'cold_objective': cold.measures['objective'], "
+             "'objective': warm.measures['objective'], 'iterations': warm.measures['iterations'], "
+             "'converged': warm.measures['converged'], 'solve_time_s': warm.measures['solve_time_s']}))\n")
+    env = dict(os.environ, PYTHONPATH=str(REPO))
+    stdout, code, wall, rss = run_measured([sys.executable, "-c", probe, str(speed), str(warm_speed), str(mesh)],
+                                           cwd=REPO, env=env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
+    lines = [line for line in stdout.splitlines() if line.startswith("{")]
+    return {**(json.loads(lines[-1]) if lines else {}), "wall_s": wall, "peak_rss_mb": rss, "exit_code": code}
+
+
 def row(name: str, m: dict) -> str:
     return (f"{name:>22} {m['wall_s']:8.1f} {m['peak_rss_mb']:8.0f} "
             f"{m.get('tracking_iterations', 0):>6} {m.get('iterations', 0):>6} "
@@ -108,6 +131,7 @@ def main() -> None:
                                        guess=work / "ours" / "half_cycle.json")
     results["ours_cold_at_warm_speed"] = run_predict(REPO, work / "ours_cold_warm_speed", args.warm_speed,
                                                      args.intervals)
+    running = in_running_process(args.speed, args.warm_speed, args.intervals)
     results["ours_virtual_machine"] = run_predict(REPO, work / "ours_vm", args.speed, args.intervals,
                                                   env={"TREADGAIT_COMPILE": "off"})
     if not args.skip_baseline:
@@ -126,6 +150,12 @@ def main() -> None:
     print(f"warm {args.warm_speed} m/s / cold {args.speed} m/s: process wall {warm['wall_s'] / ours['wall_s']:.3f}, "
           f"builds + solves {solving(warm) / solving(ours):.3f} ({solving(warm):.1f} s / {solving(ours):.1f} s)")
     print(f"warm / cold objective at {args.warm_speed} m/s: {warm['objective'] / other['objective']:.6f}")
+    if running.get("warm_s"):
+        print(f"in a running process (a planner): cold {running['cold_s']:.1f} s, then warm {args.warm_speed} m/s "
+              f"{running['warm_s']:.2f} s ({running['iterations']} iterations, objective {running['objective']:.7f}); "
+              f"warm / cold process wall {running['warm_s'] / ours['wall_s']:.3f}, "
+              f"warm / cold in that process {running['warm_s'] / running['cold_s']:.3f}")
+    results["ours_running_process"] = running
     vm = results["ours_virtual_machine"]
     print(f"virtual machine / compiled C: wall {vm['wall_s'] / ours['wall_s']:.2f}, iterations "
           f"{vm.get('iterations')} / {ours.get('iterations')}, objective {vm['objective'] / ours['objective']:.9f}; "

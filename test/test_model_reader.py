@@ -95,10 +95,40 @@ def test_edits_from_yaml_scale_mass_and_muscles(repo, gait):
     assert np.allclose(ratio, expected)
     args = ModelEdits.from_args(["soleus_l=0.25"], 0.9)
     assert args.merged(edits).muscle_force_scale == {"soleus_l": 0.25, "soleus_r": 0.5, "gastroc_r": 0.5}
+    heels = ModelEdits(contact_stiffness_scale={"contactHeel_r": 0.5}).merged(
+        ModelEdits(contact_stiffness_scale={"contactHeel_r": 0.5, "contactHeel_l": 2}))
+    assert heels.contact_stiffness_scale == {"contactHeel_r": 0.25, "contactHeel_l": 2.0}
+
+
+def test_contact_edits_equal_the_same_change_in_the_file(repo, gait, tmp_path):
+    """The soft-heels edits give the contact forces of a copy of the .osim whose heel
+    stiffness is halved; the forefoot contacts stay the model's."""
+    edited = load_model(GAIT_MODEL, ModelEdits.from_yaml(repo / "config" / "model_edits_soft_heels.yaml"))
+    text = GAIT_MODEL.read_text()
+    heel = "<stiffness>3067776</stiffness>"
+    blocks = text.split("<SmoothSphereHalfSpaceForce ")
+    for i, block in enumerate(blocks):
+        if block.startswith('name="contactHeel_'):
+            assert heel in block
+            blocks[i] = block.replace(heel, "<stiffness>1533888</stiffness>")
+    path = tmp_path / "soft_heels.osim"
+    path.write_text("<SmoothSphereHalfSpaceForce ".join(blocks))
+    by_file = load_model(path)
+    # standing, the pelvis low enough that heels and forefeet indent the ground
+    q, qd = np.array([-0.05, 0.0, 0.90, 0.2, -0.1, -0.1, -0.05, 0.05, 0.1, 0.0]), np.full(10, 0.1)
+    ours, theirs, base = (np.array(m.contact_forces(q, qd, -1.2)[0]) for m in (edited, by_file, gait))
+    heels = [i for i, name in enumerate(gait.contact_names) if "Heel" in name]
+    assert np.abs(base[:, heels]).max() > 10.0   # the heels carry load in this state
+    assert np.allclose(ours, theirs, rtol=1e-12, atol=1e-9)
+    assert not np.allclose(ours[:, heels], base[:, heels], rtol=1e-3)
+    front = [i for i in range(gait.n_contacts) if i not in heels]
+    assert np.allclose(ours[:, front], base[:, front], rtol=1e-12, atol=1e-9)
 
 
 @pytest.mark.parametrize("bad, match", [
     (dict(muscle_force_scale={"soleus": 0.5}), "soleus"),
+    (dict(contact_stiffness_scale={"contactHeel": 0.5}), "contactHeel"),
+    (dict(contact_dissipation_scale={"contactFront_l": 0.0}), "contactFront_l"),
     (dict(muscle_force_scale={"soleus_r": -1}), "soleus_r"),
     (dict(mass_scale=0), "mass_scale"),
 ])

@@ -143,13 +143,17 @@ def test_rotated_frames_moving_points_and_tilted_half_space_match(repo):
 
 
 def test_edits_reach_every_function(repo):
-    edits = ModelEdits.from_yaml(repo / "config" / "model_edits_example.yaml")
+    """Muscle, mass and contact edits, applied to our model and to OpenSim's (in its process)."""
+    edits = ModelEdits.from_yaml(repo / "config" / "model_edits_example.yaml").merged(
+        ModelEdits.from_yaml(repo / "config" / "model_edits_soft_heels.yaml"))
     model = load_model(GAIT_MODEL, edits)
     assert model.total_mass == pytest.approx(62 * 1.1)
     report = compare(model, GAIT_MODEL, 30, 3)["quantities"]
     assert report["total_mass"]["max_abs"] < 1e-9
     assert report["generalized_forces"]["max_rel"] < 1e-6
     assert report["muscle_force_far_from_switch"]["max_rel"] < 1e-4
+    for name in ("contact_force", "contact_force_moving_belt"):
+        assert report[name]["max_rel"] < 1e-6, name
 
 
 def test_model_check_cli_json(capsys):

@@ -37,6 +37,9 @@ def test_key_changes_with_settings_edits_and_model_content_not_with_speed_limits
     assert cache_key(settings.with_overrides(tolerance=1e-5)) != base
     assert cache_key(settings, ModelEdits(mass_scale=1.1)) != base
     assert cache_key(settings, ModelEdits()) == base
+    # contact edits name themselves; edits without them keep the keys they had before they existed
+    assert cache_key(settings, ModelEdits(contact_stiffness_scale={"contactHeel_r": 0.5})) != base
+    assert set(ModelEdits(mass_scale=1.1).identity()) == {"muscle_force_scale", "mass_scale"}
     copy = tmp_path / "2D_gait.osim"
     copy.write_bytes(settings.model_file.read_bytes())
     assert cache_key(settings.with_overrides(model_file=copy)) == base          # same content, other path

@@ -265,6 +265,10 @@ def test_a_case_whose_worker_dies_twice_fails_and_its_warm_neighbour_starts_cold
     (("plantarflexors: [1.0, 0.8]", "plantarflexors: []"), "empty grid: sweep strength.plantarflexors is empty"),
     (("settings: {intervals: 8}", "settings: {intervalls: 8}"), "intervalls"),
     (("belt_speeds: [1.0, 1.2]", "belt_speeds: [[1.0, 1.2]]"), "[1.0, 1.2]"),
+    (("settings: {intervals: 8}", "settings: {intervals: 8}\n    edits: {shoe: {contact_stiffness_scale: {heel_r: 0.5}}}"),
+     "heel_r"),
+    (("settings: {intervals: 8}", "settings: {intervals: 8}\n    edits: {shoe: {contact_stifness_scale: {contactHeel_r: 0.5}}}"),
+     "contact_stifness_scale"),
 ])
 def test_bad_grids_are_refused_before_any_solve(tmp_path, capsys, change, named):
     out = tmp_path / "out"
@@ -285,3 +289,12 @@ def test_chains_are_trees_from_the_middle_speed():
         assert parent[by_speed[(edit, 0.6)]] is by_speed[(edit, 0.8)]
         assert parent[by_speed[(edit, 1.4)]] is by_speed[(edit, 1.2)]
         assert subtree_sizes(parent)[by_speed[(edit, 1.0)]] == 5
+
+
+def test_named_edits_carry_contact_edits_into_their_cases():
+    plan = plan_sweep({"belt_speeds": [1.2], "settings": {"intervals": 8},
+                       "edits": {"shoe": {"contact_stiffness_scale": {"contactHeel_r": 0.5, "contactHeel_l": 0.5}},
+                                 "weak": {"muscle_force_scale": {"soleus_r": 0.5}}}})
+    edits = {c.edit.name: c.edit.edits for c in plan.cases}
+    assert edits["shoe"].contact_stiffness_scale == {"contactHeel_r": 0.5, "contactHeel_l": 0.5}
+    assert edits["weak"].contact_stiffness_scale == {} and edits["weak"].muscle_force_scale == {"soleus_r": 0.5}

@@ -29,22 +29,31 @@ SUBCOMMANDS = [
 ]
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argparse tree of all subcommands."""
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The argparse tree of all subcommands, or of the one whose module is `only` (a command
+    imports only its own module: the others' imports, matplotlib and bag libraries among them,
+    took 1.9 s of every `treadgait` process)."""
     parser = argparse.ArgumentParser(
         prog="treadgait",
         description="Predictive treadmill gait by direct collocation.",
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for name in SUBCOMMANDS:
+    for name in SUBCOMMANDS if only is None else [only]:
         importlib.import_module(f"treadgait_ros.cli.{name}").add_parser(sub)
     return parser
 
 
+def command_module(argv: list[str]) -> str | None:
+    """The subcommand module that argv's first word names (`bag-validate` -> bag_validate), or
+    None when it names none (no command, an option first, a typo: all parsers then answer)."""
+    first = argv[0].replace("-", "_") if argv else ""
+    return first if first in SUBCOMMANDS else None
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the `treadgait` console script; returns the process exit code."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    args = build_parser(command_module(argv)).parse_args(argv)
     try:
         return int(args.func(args) or 0)
     except TreadgaitError as err:

@@ -1,10 +1,13 @@
-"""Model edits as data: scale muscles' maximum isometric forces (impairments) and the body mass.
+"""Model edits as data: scale muscles' maximum isometric forces (impairments), the body mass,
+and the stiffness and dissipation of contacts (the foot-ground compliance, e.g. a shoe).
 
-YAML (config/model_edits_example.yaml), ROS parameter format:
+YAML (config/model_edits_example.yaml, config/model_edits_soft_heels.yaml), ROS parameter format:
     model_edits:
       ros__parameters:
         mass_scale: 1.1                      # every body's mass and inertia times 1.1
         muscle_force_scale: {soleus_r: 0.5}  # max_isometric_force times 0.5
+        contact_stiffness_scale: {contactHeel_r: 0.5}    # SmoothSphereHalfSpaceForce stiffness x 0.5
+        contact_dissipation_scale: {contactHeel_r: 2.0}  # its dissipation x 2
 """
 from __future__ import annotations
 
@@ -19,6 +22,7 @@ from treadgait_ros.errors import InputError
 from treadgait_ros.models.spec import ModelSpec
 
 YAML_NODE = "model_edits"
+SCALE_MAPS = ("muscle_force_scale", "contact_stiffness_scale", "contact_dissipation_scale")
 
 
 def _positive(value, what: str) -> float:
@@ -35,19 +39,22 @@ def _positive(value, what: str) -> float:
 class ModelEdits:
     """Multipliers applied to a ModelSpec: `muscle_force_scale` maps muscle names to factors
     on max_isometric_force; `mass_scale` multiplies every body's mass and inertia (centres
-    of mass unchanged, so the mass distribution keeps its shape)."""
+    of mass unchanged, so the mass distribution keeps its shape);
+    `contact_stiffness_scale` and `contact_dissipation_scale` map SmoothSphereHalfSpaceForce
+    names to factors on their stiffness (N/m^2) and dissipation (s/m)."""
 
     muscle_force_scale: dict[str, float] = field(default_factory=dict)
     mass_scale: float = 1.0
+    contact_stiffness_scale: dict[str, float] = field(default_factory=dict)
+    contact_dissipation_scale: dict[str, float] = field(default_factory=dict)
 
     def __post_init__(self):
         object.__setattr__(self, "mass_scale", _positive(self.mass_scale, "mass_scale"))
-        if not isinstance(self.muscle_force_scale, dict):
-            raise InputError(f"muscle_force_scale must map muscle names to factors, "
-                             f"got {self.muscle_force_scale!r}")
-        object.__setattr__(self, "muscle_force_scale", {
-            str(k): _positive(v, f"muscle_force_scale[{k}]")
-            for k, v in self.muscle_force_scale.items()})
+        for what in SCALE_MAPS:
+            scales = getattr(self, what)
+            if not isinstance(scales, dict):
+                raise InputError(f"{what} must map names to factors, got {scales!r}")
+            object.__setattr__(self, what, {str(k): _positive(v, f"{what}[{k}]") for k, v in scales.items()})
 
     @classmethod
     def from_yaml(cls, path: str | Path) -> ModelEdits:
@@ -59,12 +66,12 @@ class ModelEdits:
         params = (data.get(YAML_NODE) or {}).get("ros__parameters") if isinstance(data, dict) else None
         if not isinstance(params, dict):
             raise InputError(f"{path}: expected '{YAML_NODE}: {{ros__parameters: {{...}}}}'")
-        unknown = set(params) - {"mass_scale", "muscle_force_scale"}
+        unknown = set(params) - {"mass_scale", *SCALE_MAPS}
         if unknown:
             raise InputError(f"{path}: unknown model edit(s) {sorted(unknown)} "
-                             f"(known: mass_scale, muscle_force_scale)")
-        return cls(muscle_force_scale=params.get("muscle_force_scale") or {},
-                   mass_scale=params.get("mass_scale", 1.0))
+                             f"(known: mass_scale, {', '.join(SCALE_MAPS)})")
+        return cls(mass_scale=params.get("mass_scale", 1.0),
+                   **{what: params.get(what) or {} for what in SCALE_MAPS})
 
     @classmethod
     def from_args(cls, muscle_scales: list[str] | None = None,
@@ -80,18 +87,27 @@ class ModelEdits:
 
     def merged(self, other: ModelEdits) -> ModelEdits:
         """These edits followed by `other` (factors multiply)."""
-        scales = dict(self.muscle_force_scale)
-        for name, factor in other.muscle_force_scale.items():
-            scales[name] = scales.get(name, 1.0) * factor
-        return ModelEdits(scales, self.mass_scale * other.mass_scale)
+        maps = {}
+        for what in SCALE_MAPS:
+            scales = dict(getattr(self, what))
+            for name, factor in getattr(other, what).items():
+                scales[name] = scales.get(name, 1.0) * factor
+            maps[what] = scales
+        return ModelEdits(mass_scale=self.mass_scale * other.mass_scale, **maps)
 
     def apply(self, spec: ModelSpec) -> ModelSpec:
-        """The edited spec; InputError for a muscle name the model does not have."""
-        names = [m.name for m in spec.muscles]
-        unknown = [n for n in self.muscle_force_scale if n not in names]
-        if unknown:
-            raise InputError(f"muscle_force_scale: unknown muscle(s) {unknown} in model "
-                             f"'{spec.name}' (muscles: {', '.join(names) or 'none'})")
+        """The edited spec; InputError for a muscle or contact name the model does not have."""
+        muscles, contacts = [m.name for m in spec.muscles], [c.name for c in spec.contacts]
+        checks = [("muscle_force_scale", "muscle", muscles)] + [(w, "contact", contacts) for w in SCALE_MAPS[1:]]
+        for what, kind, names in checks:
+            unknown = [n for n in getattr(self, what) if n not in names]
+            if unknown:
+                raise InputError(f"{what}: unknown {kind}(s) {unknown} in model "
+                                 f"'{spec.name}' ({kind}s: {', '.join(names) or 'none'})")
+        contacts = tuple(
+            dataclasses.replace(c, stiffness=c.stiffness * self.contact_stiffness_scale.get(c.name, 1.0),
+                                dissipation=c.dissipation * self.contact_dissipation_scale.get(c.name, 1.0))
+            for c in spec.contacts)
         muscles = tuple(
             dataclasses.replace(m, max_isometric_force=m.max_isometric_force
                                 * self.muscle_force_scale.get(m.name, 1.0))
@@ -100,8 +116,16 @@ class ModelEdits:
         bodies = tuple(dataclasses.replace(b, mass=b.mass * s,
                                            inertia=tuple(i * s for i in b.inertia))
                        for b in spec.bodies)
-        return dataclasses.replace(spec, muscles=muscles, bodies=bodies)
+        return dataclasses.replace(spec, muscles=muscles, bodies=bodies, contacts=contacts)
+
+    def identity(self) -> dict:
+        """The facts that name these edits in cache keys and model ids: muscles and mass
+        always, contacts when edited (so the keys of edits made before contact edits existed
+        stay as they were)."""
+        facts = {"muscle_force_scale": dict(self.muscle_force_scale), "mass_scale": self.mass_scale}
+        facts.update({what: dict(getattr(self, what)) for what in SCALE_MAPS[1:] if getattr(self, what)})
+        return facts
 
     def as_dict(self) -> dict:
         """Plain data (JSON-able), e.g. to hand to the OpenSim oracle."""
-        return {"muscle_force_scale": dict(self.muscle_force_scale), "mass_scale": self.mass_scale}
+        return {"mass_scale": self.mass_scale, **{what: dict(getattr(self, what)) for what in SCALE_MAPS}}

@@ -41,6 +41,12 @@ def _apply_edits(model, edits):
     for name, factor in edits.get("muscle_force_scale", {}).items():
         muscle = muscles[name]
         muscle.setMaxIsometricForce(muscle.getMaxIsometricForce() * factor)
+    for comp in model.getComponentsList():
+        if comp.getConcreteClassName() == "SmoothSphereHalfSpaceForce":
+            force = osim.SmoothSphereHalfSpaceForce.safeDownCast(comp)
+            name = force.getName()
+            force.set_stiffness(force.get_stiffness() * edits.get("contact_stiffness_scale", {}).get(name, 1.0))
+            force.set_dissipation(force.get_dissipation() * edits.get("contact_dissipation_scale", {}).get(name, 1.0))
     scale = edits.get("mass_scale", 1.0)
     if scale != 1.0:
         for i in range(model.getBodySet().getSize()):

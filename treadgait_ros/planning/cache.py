@@ -50,7 +50,7 @@ def model_id(model_file: Path, edits: ModelEdits | None = None) -> str:
     name = f"{Path(model_file).stem}@{file_digest(model_file)[:12]}"
     if edits is None or edits == ModelEdits():
         return name
-    text = json.dumps(asdict(edits), sort_keys=True)
+    text = json.dumps(edits.identity(), sort_keys=True)
     return f"{name}+edits@{hashlib.sha256(text.encode('utf-8')).hexdigest()[:8]}"
 
 
@@ -59,7 +59,7 @@ def cache_key(settings: GaitSettings, edits: ModelEdits | None = None) -> str:
     facts = {k: v for k, v in asdict(settings).items() if k not in _SOLUTION_INDEPENDENT}
     facts["model_file"] = file_digest(settings.model_file)
     facts["reference_file"] = file_digest(settings.reference_file)
-    facts["edits"] = asdict(edits or ModelEdits())
+    facts["edits"] = (edits or ModelEdits()).identity()
     facts["format"] = FORMAT
     text = json.dumps(facts, sort_keys=True, default=list)
     return hashlib.sha256(text.encode("utf-8")).hexdigest()[:24]

@@ -17,6 +17,7 @@ import pyarrow.csv as pa_csv
 import pyarrow.parquet as pq
 
 from treadgait_ros.io.atomic import write_atomic
+from treadgait_ros.models.edits import SCALE_MAPS
 
 PARQUET, CSV = "results.parquet", "results.csv"
 MEASURES = ("objective", "step_time_s", "step_length_m", "heel_to_heel_m", "peak_vgrf_bw",
@@ -33,7 +34,7 @@ def table_row(record: dict) -> dict:
     """The row of one case.json record."""
     measures = record.get("measures") or {}
     row = {"case": record["case"], "edit": record["edit"], "mass_scale": record["edits"]["mass_scale"],
-           "muscle_force_scale": json.dumps(record["edits"]["muscle_force_scale"], sort_keys=True),
+           **{what: json.dumps(record["edits"].get(what, {}), sort_keys=True) for what in SCALE_MAPS},
            "surface": record["surface"], "speed_mps": record["speed_mps"], "case_status": record["status"],
            "converged": bool(measures.get("converged", False)), "attempts": len(record["attempts"]),
            "reasons": "; ".join(a["outcome"] for a in record["attempts"] if a["outcome"] != "converged"),
@@ -54,7 +55,7 @@ def _schema() -> pa.Schema:
 
 def table_row_names() -> list[str]:
     """The table's column names, in order."""
-    return ["case", "edit", "mass_scale", "muscle_force_scale", "surface", "speed_mps", "case_status",
+    return ["case", "edit", "mass_scale", *SCALE_MAPS, "surface", "speed_mps", "case_status",
             "converged", "attempts", "reasons", "guess", "wall_s"] + \
         [name if name != "status" else "solver_status" for name in MEASURES]
 

@@ -19,11 +19,13 @@ from __future__ import annotations
 
 import copy
 import itertools
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from treadgait_ros.errors import InputError
 from treadgait_ros.models import ModelEdits
+from treadgait_ros.models.edits import SCALE_MAPS
+from treadgait_ros.models.spec import ModelSpec
 from treadgait_ros.models.osim_reader import read_osim
 from treadgait_ros.planning import GaitService
 from treadgait_ros.problems.gait_settings import GaitSettings, load_gait_settings
@@ -108,14 +110,25 @@ def _expand(scales: dict, groups: dict, where: str) -> dict:
     return {muscle: factor for muscle, factor in out.items() if factor != 1.0}
 
 
-def _edits(params: dict, muscles: list[str]) -> tuple[SweepEdit, ...]:
-    """Named edits x strength axes x mass axis, each checked against the model's muscles."""
+def _named_edit(name: str, spec: dict, groups: dict) -> ModelEdits:
+    """One named edit of a sweep (the model-edits format, muscle groups allowed); InputError
+    naming a key that format does not have."""
+    unknown = sorted(set(spec) - {"mass_scale", *SCALE_MAPS})
+    if unknown:
+        raise InputError(f"sweep edits.{name}: unknown key(s) {unknown} (known: mass_scale, {', '.join(SCALE_MAPS)})")
+    return ModelEdits(_expand(_mapping(spec, "muscle_force_scale"), groups, name), spec.get("mass_scale", 1.0),
+                      **{what: _mapping(spec, what) for what in SCALE_MAPS[1:]})
+
+
+def _edits(params: dict, model: ModelSpec) -> tuple[SweepEdit, ...]:
+    """Named edits x strength axes x mass axis, each checked against the model's muscles and
+    contacts."""
+    muscles = [m.name for m in model.muscles]
     groups = _mapping(params, "muscle_groups")
     for group, members in groups.items():
         if not isinstance(members, (list, tuple)) or not members:
             raise InputError(f"sweep muscle_groups.{group} must be a non-empty list of muscles, got {members!r}")
-    named = [(name, ModelEdits(_expand(_mapping(spec or {}, "muscle_force_scale"), groups, name),
-                               (spec or {}).get("mass_scale", 1.0)))
+    named = [(name, _named_edit(name, spec or {}, groups))
              for name, spec in _mapping(params, "edits").items()] or [(None, ModelEdits())]
     axes = [[(f"{key}={float(f):g}", ModelEdits(_expand({key: f}, groups, key))) for f in
              _list(_mapping(params, "strength"), key, None, f"strength.{key}")] for key in _mapping(params, "strength")]
@@ -126,12 +139,16 @@ def _edits(params: dict, muscles: list[str]) -> tuple[SweepEdit, ...]:
         edits = ModelEdits()
         for _, part in combo:
             edits = edits.merged(part)
-        edits = ModelEdits({m: f for m, f in edits.muscle_force_scale.items() if f != 1.0}, edits.mass_scale)
+        edits = replace(edits, muscle_force_scale={m: f for m, f in edits.muscle_force_scale.items() if f != 1.0})
         unknown = [m for m in edits.muscle_force_scale if m not in muscles]
         if unknown:
             raise InputError(f"sweep edits: unknown muscle(s) {unknown} (muscles: {', '.join(muscles)}; "
                              f"groups: {', '.join(groups) or 'none'})")
         name = ", ".join(label for label, _ in combo if label) or UNEDITED
+        try:
+            edits.apply(model)
+        except InputError as err:
+            raise InputError(f"sweep edits {name!r}: {err}") from None
         if edits in seen.values():
             other = next(k for k, v in seen.items() if v == edits)
             raise InputError(f"sweep edits {other!r} and {name!r} are the same edit")
@@ -172,6 +189,6 @@ def plan_sweep(params: dict) -> SweepPlan:
             raise InputError(f"sweep belt speed {speed!r}: split belts (a speed per belt) do not exist yet")
     speeds = tuple(sorted({service.surface(v, kind, what="sweep belt speed").speed
                            for v in raw for kind in surfaces}))
-    edits = _edits(params, [m.name for m in read_osim(settings.model_file).muscles])
+    edits = _edits(params, read_osim(settings.model_file))
     cases = tuple(SweepCase(e, kind, v) for e in edits for kind in surfaces for v in speeds)
     return SweepPlan(gait, settings, edits, surfaces, speeds, cases)
