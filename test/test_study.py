@@ -4,6 +4,7 @@ import json
 import re
 import subprocess
 import sys
+from types import SimpleNamespace
 
 import pytest
 
@@ -11,7 +12,8 @@ from treadgait_ros.errors import InputError
 from treadgait_ros.planning import GaitService
 from treadgait_ros.problems.gait_settings import load_gait_settings
 from treadgait_ros.settings import default_parameters
-from treadgait_ros.studies.paper_study import run_study
+from treadgait_ros.problems.surface import Surface, SurfaceKind
+from treadgait_ros.studies.paper_study import predict_from_neighbour, run_study
 from treadgait_ros.studies.study_settings import load_study_settings
 
 
@@ -124,3 +126,34 @@ def test_study_cli_refuses_a_bad_config_in_one_line(tmp_path):
     assert proc.returncode != 0 and "Traceback" not in proc.stderr
     assert "comfortable_speed 1.8" in proc.stderr
     assert not (tmp_path / "out").exists()
+
+
+class _Service:
+    """A gait service whose warm predictions converge or not, as told; it records each call's guess."""
+
+    def __init__(self, warm_converges: bool):
+        self.warm_converges, self.guesses = warm_converges, []
+
+    def predict(self, surface, guess, progress=None):
+        self.guesses.append(guess)
+        ok = guess is None or self.warm_converges
+        if progress:
+            progress("exact Hessian", None)
+        return SimpleNamespace(surface=surface, half=f"half at {surface.speed}", measures={
+            "converged": ok, "status": "Solve_Succeeded" if ok else "Maximum_Iterations_Exceeded",
+            "iterations": 239 if ok else 1500, "objective": 0.032 if ok else 0.05})
+
+
+@pytest.mark.parametrize("warm_converges", [True, False])
+def test_a_failed_warm_start_is_solved_again_cold_and_says_so(warm_converges):
+    service, stages = _Service(warm_converges), []
+    neighbour = SimpleNamespace(surface=Surface(SurfaceKind.TREADMILL, 1.2), half="half at 1.2")
+    result = predict_from_neighbour(service, Surface(SurfaceKind.TREADMILL, 1.8), neighbour,
+                                    lambda stage, info: stages.append(stage))
+    assert result.measures["converged"]
+    if warm_converges:
+        assert service.guesses == ["half at 1.2"] and "warm_attempt" not in result.measures
+    else:
+        assert service.guesses == ["half at 1.2", None] and stages == ["exact Hessian", "cold, exact Hessian"]
+        assert result.measures["warm_attempt"] == {"from_mps": 1.2, "status": "Maximum_Iterations_Exceeded",
+                                                   "iterations": 1500, "objective": 0.05}

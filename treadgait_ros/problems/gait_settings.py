@@ -1,7 +1,7 @@
 """Settings of the gait problems (config/gait.yaml), parsed and checked once."""
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -26,7 +26,8 @@ COST_TERMS = ("effort", "joint_acceleration", "activation_rate", "metabolic_ener
 @dataclass(frozen=True)
 class GaitSettings:
     """Units as in config/gait.yaml: speeds m/s, times s; `bounds` maps a coordinate to
-    (lower, upper) in deg (rotational) or m (translational), converted where problems are built."""
+    (lower, upper) in deg (rotational) or m (translational), converted where problems are built.
+    No field has a default here: config/gait.yaml holds them (load_gait_settings)."""
 
     model_file: Path
     reference_file: Path
@@ -46,22 +47,22 @@ class GaitSettings:
     bounds: dict
     speed_bound: float
     grf_threshold: float
-    starts: tuple[str, ...] = ("reference_limited_memory",)
-    warm_starts: tuple[str, ...] = ("guess",)
-    split_start: str = "guess"
-    split_steps: int = 2
-    grade_limits: tuple[float, float] = (-15.0, 15.0)   # deg
-    solve_frame: SurfaceKind = SurfaceKind.OVERGROUND
-    limited_memory_iterations: int = 150
-    seed: int = 0
-    polish_mu_init: float = 1e-7
-    coarse_intervals: int = 0       # cold starts solved on this mesh, then refined (0: on `intervals`)
-    refine_mu_init: float = 1e-8
-    perturbation_deg: float = 3.0
-    cost_weights: dict = field(default_factory=lambda: {"effort": 1.0})
-    passive_torques: bool = False   # add the passive joint torques to the dynamics
-    passive_damping: float = 0.0    # N m s/rad
-    passive_joints: dict = field(default_factory=dict)   # joint -> PassiveJoint
+    starts: tuple[str, ...]
+    warm_starts: tuple[str, ...]
+    split_start: str
+    split_steps: int
+    grade_limits: tuple[float, float]   # deg
+    solve_frame: SurfaceKind
+    limited_memory_iterations: int
+    seed: int
+    polish_mu_init: float
+    coarse_intervals: int       # cold starts solved on this mesh, then refined (0: on `intervals`)
+    refine_mu_init: float
+    perturbation_deg: float
+    cost_weights: dict
+    passive_torques: bool       # add the passive joint torques to the dynamics
+    passive_damping: float      # N m s/rad
+    passive_joints: dict        # joint -> PassiveJoint
 
     def with_overrides(self, **changes) -> GaitSettings:
         """A copy with some fields changed, checked again."""

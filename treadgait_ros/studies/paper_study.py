@@ -33,6 +33,22 @@ def _stage(progress, name):
     return (lambda stage, info: progress(f"{name} {stage}", info)) if progress else None
 
 
+def predict_from_neighbour(service: GaitService, surface, neighbour: GaitResult, progress=None) -> GaitResult:
+    """The prediction on `surface` warm-started from a neighbour's result; when that does not
+    converge, the cold prediction instead (a far neighbour's optimum can lead IPOPT astray
+    where a cold start converges: 1.8 m/s from 1.2 m/s at 50 intervals with the study's
+    bounds, 2026-12-18, stopped at 1500 iterations; cold, 239). The failed warm attempt is
+    kept in measures["warm_attempt"] (from_mps, status, iterations, objective)."""
+    warm = service.predict(surface, neighbour.half, progress)
+    if warm.measures["converged"]:
+        return warm
+    cold = service.predict(surface, None, (lambda stage, info: progress(f"cold, {stage}", info)) if progress else None)
+    cold.measures["warm_attempt"] = {"from_mps": neighbour.surface.speed, "status": warm.measures["status"],
+                                     "iterations": warm.measures["iterations"],
+                                     "objective": warm.measures["objective"]}
+    return cold
+
+
 def run_study(block_model, block_study: BlockStudy, service: GaitService, study: StudySettings,
               progress=None) -> StudyResult:
     """Run every stage through the gait service (its settings already given the study's
@@ -49,8 +65,8 @@ def run_study(block_model, block_study: BlockStudy, service: GaitService, study:
     out.treadmill[middle] = mid
     for speed in sorted((s for s in study.belt_speeds if s != middle), key=lambda s: abs(s - middle)):
         neighbour = min(out.treadmill, key=lambda s: abs(s - speed))
-        out.treadmill[speed] = service.predict(belts[speed], out.treadmill[neighbour].half,
-                                               _stage(progress, f"treadmill {speed:g}"))
+        out.treadmill[speed] = predict_from_neighbour(service, belts[speed], out.treadmill[neighbour],
+                                                      _stage(progress, f"treadmill {speed:g}"))
     out.treadmill = dict(sorted(out.treadmill.items()))
     tracking = mid.tracking
     if tracking is None:  # the cold start did not pass through the tracking solution
