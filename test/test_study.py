@@ -13,7 +13,7 @@ from treadgait_ros.planning import GaitService
 from treadgait_ros.problems.gait_settings import load_gait_settings
 from treadgait_ros.settings import default_parameters
 from treadgait_ros.problems.surface import Surface, SurfaceKind
-from treadgait_ros.studies.paper_study import predict_from_neighbour, run_study
+from treadgait_ros.studies.paper_study import descended_cleanly, predict_from_neighbour, run_study
 from treadgait_ros.studies.study_settings import load_study_settings
 
 
@@ -129,31 +129,44 @@ def test_study_cli_refuses_a_bad_config_in_one_line(tmp_path):
 
 
 class _Service:
-    """A gait service whose warm predictions converge or not, as told; it records each call's guess."""
+    """A gait service whose warm prediction descends cleanly or not and ends at `warm_objective`
+    (cold ones: 0.032, cleanly); it records each call's guess."""
 
-    def __init__(self, warm_converges: bool):
-        self.warm_converges, self.guesses = warm_converges, []
+    def __init__(self, warm_clean: bool, warm_objective: float = 0.0569):
+        self.warm_clean, self.warm_objective, self.guesses = warm_clean, warm_objective, []
 
     def predict(self, surface, guess, progress=None):
         self.guesses.append(guess)
-        ok = guess is None or self.warm_converges
+        cold = guess is None
         if progress:
             progress("exact Hessian", None)
+        exact = "Solve_Succeeded" if cold or self.warm_clean else "Maximum_Iterations_Exceeded"
+        phases = [{"phase": "limited-memory", "status": "Maximum_Iterations_Exceeded"}] if cold else []
+        phases += [{"phase": "exact Hessian", "status": exact}, {"phase": "treadmill frame", "status": "Solve_Succeeded"}]
         return SimpleNamespace(surface=surface, half=f"half at {surface.speed}", measures={
-            "converged": ok, "status": "Solve_Succeeded" if ok else "Maximum_Iterations_Exceeded",
-            "iterations": 239 if ok else 1500, "objective": 0.032 if ok else 0.05})
+            "converged": True, "status": "Solve_Succeeded", "iterations": 239 if cold else 1975,
+            "objective": 0.032 if cold else self.warm_objective, "starts": [{"phases": phases}]})
 
 
-@pytest.mark.parametrize("warm_converges", [True, False])
-def test_a_failed_warm_start_is_solved_again_cold_and_says_so(warm_converges):
-    service, stages = _Service(warm_converges), []
+@pytest.mark.parametrize("warm_clean, warm_objective, kept", [
+    (True, 0.0569, "warm"),      # a clean warm descent is kept as it is
+    (False, 0.0569, "cold"),     # stopped in its exact phase, polished to a costlier optimum
+    (False, 0.0300, "warm"),     # ... to a cheaper one than the cold start's
+])
+def test_a_warm_start_that_did_not_descend_cleanly_is_solved_cold_too(warm_clean, warm_objective, kept):
+    service, stages = _Service(warm_clean, warm_objective), []
     neighbour = SimpleNamespace(surface=Surface(SurfaceKind.TREADMILL, 1.2), half="half at 1.2")
     result = predict_from_neighbour(service, Surface(SurfaceKind.TREADMILL, 1.8), neighbour,
                                     lambda stage, info: stages.append(stage))
-    assert result.measures["converged"]
-    if warm_converges:
-        assert service.guesses == ["half at 1.2"] and "warm_attempt" not in result.measures
+    if warm_clean:
+        assert service.guesses == ["half at 1.2"] and descended_cleanly(result)
+        assert "warm_attempt" not in result.measures and "cold_attempt" not in result.measures
+        return
+    assert service.guesses == ["half at 1.2", None] and stages == ["exact Hessian", "cold, exact Hessian"]
+    if kept == "cold":
+        assert result.measures["objective"] == 0.032
+        assert result.measures["warm_attempt"] == {"from_mps": 1.2, "status": "Solve_Succeeded",
+                                                   "iterations": 1975, "objective": 0.0569}
     else:
-        assert service.guesses == ["half at 1.2", None] and stages == ["exact Hessian", "cold, exact Hessian"]
-        assert result.measures["warm_attempt"] == {"from_mps": 1.2, "status": "Maximum_Iterations_Exceeded",
-                                                   "iterations": 1500, "objective": 0.05}
+        assert result.measures["objective"] == 0.0300
+        assert result.measures["cold_attempt"] == {"status": "Solve_Succeeded", "iterations": 239, "objective": 0.032}

@@ -155,10 +155,13 @@ def render(r: StudyResult, settings) -> str:
         lines.append(f"| {label} | {m['converged']} | {m['iterations']} | {m['mean_com_speed_ground_mps']:+.4f} | "
                      f"{m['mean_vgrf_bw']:.4f} | {ratio:.4f} |")
     for label, res in runs.items():
-        w = res.measures.get("warm_attempt")
+        w, c = res.measures.get("warm_attempt"), res.measures.get("cold_attempt")
         if w:
-            lines += ["", f"{label}: the warm start from {w['from_mps']:g} m/s did not converge ({w['status']}, "
+            lines += ["", f"{label}: the warm start from {w['from_mps']:g} m/s did not descend cleanly ({w['status']}, "
                           f"{w['iterations']} iterations, objective {w['objective']:.6g}); this is the cold prediction."]
+        if c:
+            lines += ["", f"{label}: the warm start did not descend cleanly, and the cold prediction solved beside it "
+                          f"ended higher ({c['status']}, {c['iterations']} iterations, objective {c['objective']:.6g})."]
     lines += ["", "How hard each prediction looked (the solve strategy: every start, the lowest converged "
               "objective kept):", "", "| run | chosen start | converged / tried | objective range of the "
               "converged starts | largest joint-angle RMSE to the chosen (deg) |", "| --- | --- | --- | --- | --- |"]

@@ -33,20 +33,37 @@ def _stage(progress, name):
     return (lambda stage, info: progress(f"{name} {stage}", info)) if progress else None
 
 
+SUCCEEDED = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+
+
+def descended_cleanly(result: GaitResult) -> bool:
+    """Whether a prediction converged with every IPOPT phase of its starts succeeding (the
+    limited-memory phases, capped by design, aside)."""
+    phases = [p for start in result.measures["starts"] for p in start["phases"] if p["phase"] != "limited-memory"]
+    return bool(result.measures["converged"]) and all(p["status"] in SUCCEEDED for p in phases)
+
+
 def predict_from_neighbour(service: GaitService, surface, neighbour: GaitResult, progress=None) -> GaitResult:
-    """The prediction on `surface` warm-started from a neighbour's result; when that does not
-    converge, the cold prediction instead (a far neighbour's optimum can lead IPOPT astray
-    where a cold start converges: 1.8 m/s from 1.2 m/s at 50 intervals with the study's
-    bounds, 2026-12-18, stopped at 1500 iterations; cold, 239). The failed warm attempt is
-    kept in measures["warm_attempt"] (from_mps, status, iterations, objective)."""
+    """The prediction on `surface` warm-started from a neighbour's result. When that descent
+    did not succeed in every phase, the cold prediction too, and the lower converged objective
+    of the two is kept: a far neighbour's optimum can lead IPOPT astray where a cold start
+    converges (1.8 m/s from 1.2 m/s at 50 intervals with the study's bounds, 2026-12-18: the
+    exact phase stopped at 1500 iterations, then the polish in the treadmill frame converged to
+    0.0569 after 475 more). The attempt not kept is in measures["warm_attempt"] or
+    measures["cold_attempt"] (status, iterations, objective; from_mps for the warm one)."""
     warm = service.predict(surface, neighbour.half, progress)
-    if warm.measures["converged"]:
+    if descended_cleanly(warm):
         return warm
     cold = service.predict(surface, None, (lambda stage, info: progress(f"cold, {stage}", info)) if progress else None)
-    cold.measures["warm_attempt"] = {"from_mps": neighbour.surface.speed, "status": warm.measures["status"],
-                                     "iterations": warm.measures["iterations"],
-                                     "objective": warm.measures["objective"]}
-    return cold
+    tried = [r for r in (warm, cold) if r.measures["converged"]]
+    kept = min(tried, key=lambda r: r.measures["objective"]) if tried else cold
+    other = warm if kept is cold else cold
+    facts = {k: other.measures[k] for k in ("status", "iterations", "objective")}
+    if other is warm:
+        kept.measures["warm_attempt"] = {"from_mps": neighbour.surface.speed, **facts}
+    else:
+        kept.measures["cold_attempt"] = facts
+    return kept
 
 
 def run_study(block_model, block_study: BlockStudy, service: GaitService, study: StudySettings,
