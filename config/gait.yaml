@@ -70,6 +70,10 @@ treadgait_gait:
                                                        # over a mesh change). 1.2 m/s from 20 intervals: 1e-7 -> 0.013715,
                                                        # 3e-8 -> 0.013515, 1e-8 -> 0.013460, 1e-9 -> 0.013437 (56 iterations);
                                                        # 0.7 m/s: 1e-6 -> 0.00664, 1e-8 -> 0.003973
+      transition_mu_init: 1.0e-7                       # IPOPT's first barrier parameter of a transition's descent from its guess
+                                                       # (0.7 -> 1.2 m/s over 2 s, 50 intervals, 2026-12-18): IPOPT's default 0.1
+                                                       # -> 0.093512 in 249 iterations, 1e-4 -> 0.093435 in 247, 1e-6 -> 0.021231
+                                                       # in 182, 1e-7 -> 0.010603 in 112, 1e-8 -> 0.009401 in 163
       warm_starts: [guess]                             # from a given guess (--guess, the planner's neighbour): the exact descent
                                                        # from the neighbour's optimum, time-scaled to the new speed, with its
                                                        # multipliers and polish_mu_init. From 1.2 m/s (50 intervals, 2026-12-17):

@@ -181,6 +181,7 @@ def test_bad_strategies_are_refused():
     ("polish_mu_init", 1.5, "strategy.polish_mu_init must be in (0, 1), got 1.5"),
     ("coarse_intervals", -1, "strategy.coarse_intervals must be a non-negative integer, got -1"),
     ("refine_mu_init", 0.0, "strategy.refine_mu_init must be in (0, 1), got 0.0"),
+    ("transition_mu_init", 1.0, "strategy.transition_mu_init must be in (0, 1), got 1.0"),
 ])
 def test_bad_strategy_settings_name_the_value(field, value, message):
     params = default_parameters("gait.yaml", "treadgait_gait")

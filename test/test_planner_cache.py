@@ -312,9 +312,9 @@ def test_a_settled_command_waits_to_be_seen_again_so_a_stalled_feed_cannot_start
         assert worker.stop(5.0)
 
 
-def test_a_gait_request_stops_a_transition_solve_which_starts_again_after_it(tmp_path, solved, monkeypatch):
+def test_a_gait_request_stops_a_transition_solve_which_goes_on_after_it(tmp_path, solved, monkeypatch):
     """A transition is solved only when nothing else waits: a gait requested while it solves
-    stops it, is solved first, and the transition is then solved again from the start."""
+    stops it, is solved first, and the transition's solve then goes on from its last iterate."""
     from treadgait_ros.planning import worker as worker_module
     from treadgait_ros.problems.gait_transition import SpeedRamp
 
@@ -323,14 +323,15 @@ def test_a_gait_request_stops_a_transition_solve_which_starts_again_after_it(tmp
     fake = FakeService(result, cache)
     fake.release.set()
     fake.cached, fake.predictor = (lambda surface: object()), None   # both gaits of the ramp are cached
-    runs, finish, cached = [], threading.Event(), []
+    runs, finish, cached, stopped_at = [], threading.Event(), [], object()
     info = type("Info", (), {"iteration": 1, "objective": 1.0, "infeasibility": 0.1})()
 
-    def transition(predictor, ramp, start, end, progress):
-        runs.append(ramp)
+    def transition(predictor, ramp, start, end, progress, resume=None):
+        runs.append((ramp, resume))
         while not finish.wait(0.01):
             if progress("transition", info):
-                return type("Result", (), {"measures": {"converged": False, "status": "User_Requested_Stop"}})()
+                return type("Result", (), {"measures": {"converged": False, "status": "User_Requested_Stop"},
+                                           "solution": stopped_at})()
         return type("Result", (), {"measures": {"converged": True, "status": "Solve_Succeeded"},
                                    "solution": result.half})()
 
@@ -347,6 +348,7 @@ def test_a_gait_request_stops_a_transition_solve_which_starts_again_after_it(tmp
         worker.request(belt(1.5))
         assert wait_for(lambda: len(plans) == 1) and plans[0].speed == 1.5
         assert wait_for(lambda: len(runs) == 2)           # started again once the gait was solved
+        assert runs == [(ramp, None), (ramp, stopped_at)]  # ... from where it stopped
         assert failures == [] and cached == [] and solved_ramps == []
         finish.set()
         assert wait_for(lambda: solved_ramps == [ramp]) and cached == [ramp]

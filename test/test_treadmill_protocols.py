@@ -211,6 +211,23 @@ def test_transition_joins_the_two_periodic_gaits(coarse_gait, transition):
                                                             np.linspace(0, 2, 20001)), rel=1e-8)
 
 
+def test_a_stopped_transition_goes_on_from_its_last_iterate(predictor, transition):
+    """Resumed from its own optimum the descent accepts it at once; stopped after 5 iterations
+    and resumed, it converges, joined to both gaits (the planner's worker resumes a transition
+    a gait request stopped)."""
+    ramp, start, end = transition.ramp, transition.start, transition.end
+    again = predict_transition(predictor, ramp, start, end, resume=transition.solution)
+    assert again.measures["converged"] and again.measures["iterations"] <= 1
+    assert again.solution.objective == pytest.approx(transition.solution.objective, rel=1e-6)
+    calls = []
+    stopped = predict_transition(predictor, ramp, start, end, lambda stage, info: calls.append(stage) or len(calls) > 5)
+    assert not stopped.measures["converged"] and stopped.measures["iterations"] == 5
+    resumed = predict_transition(predictor, ramp, start, end, resume=stopped.solution)
+    m = resumed.measures
+    assert m["converged"], m["status"]
+    assert m["start_state_gap"] < 1e-3 and m["end_state_gap"] < 1e-3
+
+
 def test_transition_momentum_balances_the_impulse(coarse_gait, transition):
     """m (v_com(T) - v_com(0)) = the impulse of the GRFs and gravity over the transition, in x
     and y: to 1e-3 of m g T with the scheme's quadrature (the measure's trapezoids: 1 %)."""

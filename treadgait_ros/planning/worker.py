@@ -56,6 +56,7 @@ class SolveWorker:
         self.on_plan, self.on_failure, self.on_progress = on_plan, on_failure, on_progress
         self.on_transition = on_transition
         self._transitions: list[SpeedRamp] = []   # solved when nothing else waits
+        self._resumes: dict = {}   # SpeedRamp -> the last iterate of its stopped solve
         self._lock = threading.Condition()
         self._command: tuple[Surface, float, float] | None = None   # (surface, due, settle [s])
         self._confirmed = -1.0   # monotonic time the pending command was last seen again
@@ -212,8 +213,10 @@ class SolveWorker:
                     preempted.append(True)   # a gait is wanted: it goes first
                 return self._stopping or bool(preempted)
 
+        result = None
         try:
-            result = predict_transition(service.predictor, ramp, plans[0], plans[1], report)
+            result = predict_transition(service.predictor, ramp, plans[0], plans[1], report,
+                                        resume=self._resumes.pop(ramp, None))
             error = None if result.measures["converged"] else f"did not converge ({result.measures['status']})"
             if error is None:
                 service.cache.put_transition(ramp, result.solution, result.measures)
@@ -222,7 +225,10 @@ class SolveWorker:
         with self._lock:
             self._set(Progress())
             if preempted and not self._stopping and ramp not in self._transitions:
-                self._transitions.insert(0, ramp)   # solved again from the start once nothing else waits
+                # solved again once nothing else waits, going on from where it stopped
+                self._transitions.insert(0, ramp)
+                if result is not None:
+                    self._resumes[ramp] = result.solution
         if self._stopping or preempted:
             return
         if error is not None:

@@ -58,6 +58,7 @@ class GaitSettings:
     polish_mu_init: float
     coarse_intervals: int       # cold starts solved on this mesh, then refined (0: on `intervals`)
     refine_mu_init: float
+    transition_mu_init: float   # IPOPT's first barrier parameter of a transition's descent
     perturbation_deg: float
     cost_weights: dict
     passive_torques: bool       # add the passive joint torques to the dynamics
@@ -108,6 +109,8 @@ class GaitSettings:
             raise InputError(f"strategy.coarse_intervals must be a non-negative integer, got {self.coarse_intervals!r}")
         if not (np.isfinite(self.refine_mu_init) and 0 < self.refine_mu_init < 1):
             raise InputError(f"strategy.refine_mu_init must be in (0, 1), got {self.refine_mu_init!r}")
+        if not (np.isfinite(self.transition_mu_init) and 0 < self.transition_mu_init < 1):
+            raise InputError(f"strategy.transition_mu_init must be in (0, 1), got {self.transition_mu_init!r}")
         object.__setattr__(self, "solve_frame", SurfaceKind.parse(self.solve_frame, "strategy.solve_frame"))
         for term, weight in self.cost_weights.items():
             if term not in COST_TERMS:
@@ -193,6 +196,7 @@ def load_gait_settings(params: dict | None = None) -> GaitSettings:
             polish_mu_init=float(params["strategy"]["polish_mu_init"]),
             coarse_intervals=int(params["strategy"]["coarse_intervals"]),
             refine_mu_init=float(params["strategy"]["refine_mu_init"]),
+            transition_mu_init=float(params["strategy"]["transition_mu_init"]),
             perturbation_deg=float(params["strategy"]["perturbation_deg"]),
             cost_weights={str(k): float(v) for k, v in params["cost"].items()},
             passive_torques=bool(params["passive_torques"]["enabled"]),

@@ -22,7 +22,7 @@ the full mesh: searched on the strategy's coarse mesh and refined (as cold predi
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import casadi as ca
 import numpy as np
@@ -211,11 +211,14 @@ def transition_measures(model, structure: GaitStructure, ramp: SpeedRamp, soluti
     }
 
 
-def predict_transition(predictor, ramp: SpeedRamp, start=None, end=None, progress=None) -> TransitionResult:
+def predict_transition(predictor, ramp: SpeedRamp, start=None, end=None, progress=None,
+                       resume: Solution | None = None) -> TransitionResult:
     """The transition under `ramp` between the periodic treadmill gaits at ramp.start and
     ramp.end (GaitResults; predicted here when not given: the old one by the strategy, the
     new one warm from it). Its descent: the strategy's warm start kind (settings.warm_starts[0])
-    from transition_guess."""
+    from transition_guess, the first barrier parameter settings.transition_mu_init; or from
+    `resume`, the last iterate of a stopped solve of the same transition (its multipliers kept:
+    the descent goes on from its primal-dual point)."""
     model, settings, structure = predictor.model, predictor.settings, predictor.structure
     if start is None:
         start = predictor.predict(Surface(SurfaceKind.TREADMILL, ramp.start, grade_deg=ramp.grade_deg),
@@ -225,10 +228,16 @@ def predict_transition(predictor, ramp: SpeedRamp, start=None, end=None, progres
                                 guess=start.half, progress=progress)
     steps = steps_for(ramp, start.half.duration, end.half.duration)
     problem = transition_problem(model, settings, ramp, start.half, end.half, steps)
-    guess = transition_guess(model, structure, start.half, end.half, steps)
-    guess.multipliers = {}
+    if resume is not None:
+        guess = resume
+    else:
+        guess = transition_guess(model, structure, start.half, end.half, steps)
+        guess.multipliers = {}
     report = (lambda stage: (lambda info: progress(stage, info))) if progress else (lambda stage: None)
-    outcome = descend(problem, ramp, guess, settings.warm_starts[0], predictor.options, report,
+    # a small first barrier keeps the descent near its guess (a resumed one, with multipliers,
+    # starts at polish_mu_init as every exact descent from a primal-dual point does)
+    options = replace(predictor.options, extra={**predictor.options.extra, "mu_init": settings.transition_mu_init})
+    outcome = descend(problem, ramp, guess, settings.warm_starts[0], options, report,
                       settings.limited_memory_iterations, settings.polish_mu_init)
     solution = outcome.solution
     outputs = stride_outputs(model, structure, solution, Surface(SurfaceKind.TREADMILL, ramp.end),
