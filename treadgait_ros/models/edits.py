@@ -97,8 +97,9 @@ class ModelEdits:
 
     def apply(self, spec: ModelSpec) -> ModelSpec:
         """The edited spec; InputError for a muscle or contact name the model does not have."""
-        muscles, contacts = [m.name for m in spec.muscles], [c.name for c in spec.contacts]
-        checks = [("muscle_force_scale", "muscle", muscles)] + [(w, "contact", contacts) for w in SCALE_MAPS[1:]]
+        muscle_names, contact_names = [m.name for m in spec.muscles], [c.name for c in spec.contacts]
+        checks = [("muscle_force_scale", "muscle", muscle_names)] + \
+            [(w, "contact", contact_names) for w in SCALE_MAPS[1:]]
         for what, kind, names in checks:
             unknown = [n for n in getattr(self, what) if n not in names]
             if unknown:

@@ -156,7 +156,7 @@ class GaitPlayback:
         with self._lock:
             segment = self._next or (self._loop if isinstance(self._loop, _Segment) else None)
             if segment is not None:
-                return f"{TRANSITION_PREFIX}{segment.ramp.start:.3f} -> {segment.ramp.end:.3f} m/s"
+                return f"{TRANSITION_PREFIX}{segment.ramp.speeds}"
             return f"{GAIT_PREFIX}{self._loop.surface.belts_label}" if self._loop else ""
 
     @property

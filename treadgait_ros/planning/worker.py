@@ -18,6 +18,7 @@ import threading
 import time
 from dataclasses import dataclass, replace
 
+from treadgait_ros.collocation import Solution
 from treadgait_ros.errors import TreadgaitError
 from treadgait_ros.planning.cache import surface_key
 from treadgait_ros.planning.plan import GaitPlan
@@ -56,7 +57,7 @@ class SolveWorker:
         self.on_plan, self.on_failure, self.on_progress = on_plan, on_failure, on_progress
         self.on_transition = on_transition
         self._transitions: list[SpeedRamp] = []   # solved when nothing else waits
-        self._resumes: dict = {}   # SpeedRamp -> the last iterate of its stopped solve
+        self._resumes: dict[SpeedRamp, Solution] = {}   # the last iterate of each stopped transition solve
         self._lock = threading.Condition()
         self._command: tuple[Surface, float, float] | None = None   # (surface, due, settle [s])
         self._confirmed = -1.0   # monotonic time the pending command was last seen again
@@ -107,7 +108,7 @@ class SolveWorker:
 
     def request_transition(self, ramp: SpeedRamp) -> None:
         """Solve the transition of a ramp between two cached tied gaits, when nothing else waits;
-        a gait requested meanwhile stops it, and it is solved again from the start after that."""
+        a gait requested meanwhile stops it, and its solve goes on from its last iterate after that."""
         with self._lock:
             if ramp not in self._transitions:
                 self._transitions.append(ramp)

@@ -102,15 +102,13 @@ class GaitSettings:
             raise InputError(f"strategy.seed must be a non-negative integer, got {self.seed!r}")
         if not (np.isfinite(self.perturbation_deg) and self.perturbation_deg > 0):
             raise InputError(f"strategy.perturbation_deg must be positive, got {self.perturbation_deg!r}")
-        if not (np.isfinite(self.polish_mu_init) and 0 < self.polish_mu_init < 1):
-            raise InputError(f"strategy.polish_mu_init must be in (0, 1), got {self.polish_mu_init!r}")
+        for name in ("polish_mu_init", "refine_mu_init", "transition_mu_init"):   # IPOPT's first barrier parameters
+            value = getattr(self, name)
+            if not (np.isfinite(value) and 0 < value < 1):
+                raise InputError(f"strategy.{name} must be in (0, 1), got {value!r}")
         if isinstance(self.coarse_intervals, bool) or not isinstance(self.coarse_intervals, (int, np.integer)) \
                 or self.coarse_intervals < 0:
             raise InputError(f"strategy.coarse_intervals must be a non-negative integer, got {self.coarse_intervals!r}")
-        if not (np.isfinite(self.refine_mu_init) and 0 < self.refine_mu_init < 1):
-            raise InputError(f"strategy.refine_mu_init must be in (0, 1), got {self.refine_mu_init!r}")
-        if not (np.isfinite(self.transition_mu_init) and 0 < self.transition_mu_init < 1):
-            raise InputError(f"strategy.transition_mu_init must be in (0, 1), got {self.transition_mu_init!r}")
         object.__setattr__(self, "solve_frame", SurfaceKind.parse(self.solve_frame, "strategy.solve_frame"))
         for term, weight in self.cost_weights.items():
             if term not in COST_TERMS:

@@ -16,9 +16,10 @@ of v for tf >= S). The mesh has settings.intervals intervals per step.
 
 V0, V1, S and the grade are NLP parameters, and the end states are bounds, so every transition
 of one model and settings shares one point function (and its compiled code). It is solved on
-the full mesh: searched on the strategy's coarse mesh and refined (as cold predictions are), the
-0.7 -> 1.2 m/s transition over 2 s took 235 coarse iterations and more than 340 refining ones
-(2026-12-18).
+the full mesh from a small first barrier parameter (settings.transition_mu_init: 0.7 -> 1.2 m/s
+over 2 s, 50 intervals a step, 2026-12-18, 112 iterations to 0.0106 where IPOPT's default took
+249 to 0.0935). Searched on the strategy's coarse mesh and refined (as cold predictions are), the
+same transition took 235 coarse iterations and more than 340 refining ones.
 """
 from __future__ import annotations
 
@@ -56,9 +57,14 @@ class SpeedRamp:
             raise InputError(f"ramp time must be a positive number of s, got {self.ramp!r}")
 
     @property
+    def speeds(self) -> str:
+        """'0.700 -> 1.200 m/s' (what the planner says plays: GaitPlayback.playing)."""
+        return f"{self.start:.3f} -> {self.end:.3f} m/s"
+
+    @property
     def label(self) -> str:
         """'0.700 -> 1.200 m/s over 2 s' (logs and reports)."""
-        return f"{self.start:.3f} -> {self.end:.3f} m/s over {self.ramp:g} s"
+        return f"{self.speeds} over {self.ramp:g} s"
 
     def speed(self, t):
         """Belt speed [m/s] at t [s] (numbers or arrays)."""
