@@ -418,7 +418,8 @@ def test_ramp_plays_the_cached_transition_without_a_jump(tmp_path, seeded, capsy
     ramp_start = next(log for log, stage in stages if stage == 1)   # stamps and log times: the system clock
     unexplained, t = unexplained[on_time], t[1:][on_time]
     before = unexplained[(t > t[0] + 0.5) & (t < ramp_start)]
-    after = unexplained[t > t[-1] - 1.0]
+    after = unexplained[t > t[-1] - 2.0]   # the end gait's steady walking (5 s of it); 2 s: under a loaded
+                                             # suite a third of one second's ticks came late (34 on time)
     assert before.size > 40 and after.size > 40
     assert unexplained.max() <= 2.0 * max(before.max(), after.max())
     # bag-validate finds the transition by the planner's diagnostics: one window, from before
