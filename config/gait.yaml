@@ -79,6 +79,10 @@ treadgait_gait:
                                                        # multipliers and polish_mu_init. From 1.2 m/s (50 intervals, 2026-12-17):
                                                        # 1.3 in 30 iterations, 0.7 in 119, 1.8 in 147, each at the cold optimum
                                                        # (+0.002 %, 0.000 %, +0.15 %); guess_limited_memory took 150 + 31 at 1.3
+                                                       # A guess whose multipliers do not fit (another mesh, edit or layout) is
+                                                       # kept where it is, also at polish_mu_init (gait_strategy.near_start): 1.3 /
+                                                       # 1.8 / 0.7 m/s in 34 / 100 / 53 iterations to 0.015564 / 0.033836 / 0.004365,
+                                                       # where IPOPT's defaults reached 0.0413 / 0.0584 / 0.0251 (2026-12-21)
       split_start: guess                               # split belts: descent from the full stride of the tied gait at the belts'
                                                        # mean speed (guess: exact; guess_limited_memory: limited memory first)
       split_steps: 2                                   # ... in this many solves, the belts moved apart in equal steps (0.5 / 1.0 m/s,

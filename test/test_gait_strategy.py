@@ -236,3 +236,19 @@ def test_a_guess_at_another_speed_is_time_scaled_so_the_stance_foot_moves_with_t
     # ... moves with the new belt in the moved guess
     np.testing.assert_allclose(heels[id(moved)][on_belt], heels[id(base.half)][on_belt] / factor, rtol=1e-9)
     assert np.all(np.abs(heels[id(moved)][on_belt] + v1) < 0.05 * v1)
+
+
+def test_a_guess_without_its_multipliers_descends_to_the_optimum_its_multipliers_lead_to(coarse_gait):
+    """A neighbour's optimum whose multipliers do not fit (another mesh, model edit or layout)
+    is kept where it is and descends from the small barrier (gait_strategy.near_start): on 8
+    intervals from 1.0 to 1.3 m/s it reaches the optimum the same guess reaches with its
+    multipliers (IPOPT's defaults left it for one 34 % costlier, 2026-12-21)."""
+    settings, model, base = coarse_gait
+    predictor = GaitPredictor(model, settings)
+    surface = Surface("treadmill", COARSE_SPEED * 1.3)
+    with_multipliers = predictor.predict(surface, base.half)
+    stripped = base.half.interpolate(base.half.time)
+    stripped.meta, stripped.multipliers = dict(base.half.meta), {}
+    without = predictor.predict(surface, stripped)
+    assert with_multipliers.measures["converged"] and without.measures["converged"]
+    assert without.measures["objective"] == pytest.approx(with_multipliers.measures["objective"], rel=5e-3)

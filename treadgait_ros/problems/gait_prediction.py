@@ -24,14 +24,12 @@ from treadgait_ros.problems.gait_cycle import change_frame, full_stride, perturb
 from treadgait_ros.problems.gait_problem import predictive_problem, split_belt_problem, tracking_problem
 from treadgait_ros.problems.surface import ProblemKind, Surface, SurfaceKind
 from treadgait_ros.problems.gait_settings import GaitSettings
-from treadgait_ros.problems.gait_strategy import choose, converged, descend, origin, refine
+from treadgait_ros.problems.gait_strategy import choose, converged, descend, near_start, origin, refine
 from treadgait_ros.problems.gait_structure import SIDES, GaitStructure, gait_structure
 from treadgait_ros.models.metabolics import basal_rate
 from treadgait_ros.models.naming import activation_path, control_path, speed_path, value_path
 
 JOINT_ANGLES = ("hip_flexion", "knee_angle", "ankle_angle")
-# IPOPT keeps a start as it is: its bound and slack pushes at 1e-9 (defaults 1e-2)
-NEAR_START = {option: 1e-9 for option in ("bound_push", "bound_frac", "slack_bound_push", "slack_bound_frac")}
 
 
 @dataclass
@@ -323,9 +321,12 @@ class GaitPredictor:
                 seed, drawn = self.settings.seed + drawn, drawn + 1
                 begin = perturbed(origins["reference"], self.model, self.structure,
                                   np.random.default_rng(seed), np.deg2rad(self.settings.perturbation_deg))
-            outcome = descend(search, frame, to_surface(begin, self.model, self.structure, frame),
-                              name, self.options, report, self.settings.limited_memory_iterations,
-                              self.settings.polish_mu_init)
+            begin = to_surface(begin, self.model, self.structure, frame)
+            options = self.options
+            if origin(name) == "guess" and search.transcription.warm_multipliers(begin) is None:
+                options = near_start(options, self.settings.polish_mu_init)
+            outcome = descend(search, frame, begin, name, options, report,
+                              self.settings.limited_memory_iterations, self.settings.polish_mu_init)
             if coarse:
                 refine(outcome, problem, frame, self.options, self.settings.refine_mu_init, report)
             outcome.seed = seed
@@ -376,8 +377,7 @@ class GaitPredictor:
                                graded=bool(surface.grade_deg))
         # the tied stride is an optimum of the split problem at equal belts: a small barrier and
         # no push off the bounds keep the descent near it (IPOPT's defaults left it for another gait)
-        options = replace(self.options, extra={**self.options.extra, **NEAR_START,
-                                               "mu_init": self.settings.polish_mu_init})
+        options = near_start(self.options, self.settings.polish_mu_init)
         phases, seconds = [], 0.0
         for k, step in enumerate(steps):
             start = start.interpolate(start.time)
