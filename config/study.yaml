@@ -7,3 +7,8 @@ treadgait_study:
                                         # from it), tracked vs predicted, and overground (Fig. 5)
     step_time_bounds: [0.4, 0.6]        # half-cycle bounds of Moco's 2D walking example, which the
                                         # paper used (its 0.59 s and 0.40 s sit on them)
+    warm_max_iterations: 400            # a speed warm-started from its neighbour is given up for a cold start
+                                        # after this many IPOPT iterations (its phases together). From 1.2 m/s at
+                                        # 50 intervals: on gait.yaml's bounds 0.7 and 1.8 converged in 119 and 147;
+                                        # on these, 1.8 stopped at 1500 and was then polished to an optimum 60 %
+                                        # costlier than its cold one (0.0569 against 0.0355, 2026-12-18)

@@ -13,6 +13,7 @@ from treadgait_ros.planning import GaitService
 from treadgait_ros.problems.gait_settings import load_gait_settings
 from treadgait_ros.settings import default_parameters
 from treadgait_ros.problems.surface import Surface, SurfaceKind
+from treadgait_ros.collocation.solver import IterationInfo
 from treadgait_ros.studies.paper_study import descended_cleanly, predict_from_neighbour, run_study
 from treadgait_ros.studies.study_settings import load_study_settings
 
@@ -100,6 +101,8 @@ def test_study_settings_give_the_papers_speeds_and_step_time_bounds():
     ("comfortable_speed", 1.3, "1.3"),
     ("step_time_bounds", [0.6, 0.4], "[0.6, 0.4]"),
     ("step_time_bounds", [0.0, 0.4], "[0.0, 0.4]"),
+    ("warm_max_iterations", 0, "got 0"),
+    ("warm_max_iterations", 2.5, "2.5"),
 ])
 def test_bad_study_settings_name_the_value(key, value, named):
     params = dict(default_parameters("study.yaml", "treadgait_study"), **{key: value})
@@ -119,7 +122,7 @@ def test_study_speed_outside_the_gait_limits_is_refused_before_any_solve():
 def test_study_cli_refuses_a_bad_config_in_one_line(tmp_path):
     bad = tmp_path / "study.yaml"
     bad.write_text("treadgait_study:\n  ros__parameters:\n    belt_speeds: [0.7, 1.2]\n"
-                   "    comfortable_speed: 1.8\n    step_time_bounds: [0.4, 0.6]\n")
+                   "    comfortable_speed: 1.8\n    step_time_bounds: [0.4, 0.6]\n    warm_max_iterations: 400\n")
     proc = subprocess.run([sys.executable, "-m", "treadgait_ros.cli.main", "study", "--out",
                            str(tmp_path / "out"), "--config", str(bad)],
                           capture_output=True, text=True, timeout=120)
@@ -170,3 +173,31 @@ def test_a_warm_start_that_did_not_descend_cleanly_is_solved_cold_too(warm_clean
     else:
         assert result.measures["objective"] == 0.0300
         assert result.measures["cold_attempt"] == {"status": "Solve_Succeeded", "iterations": 239, "objective": 0.032}
+
+
+def test_a_warm_start_is_given_up_for_a_cold_one_at_the_iteration_cap():
+    """The warm descent is asked to stop once it has taken max_iterations iterations (its
+    start points, iteration 0, not counted); stopped, it is not clean and the speed is solved
+    cold."""
+    asked = []
+
+    class Stopping(_Service):
+        def predict(self, surface, guess, progress=None):
+            if guess is not None:
+                for k in range(1000):
+                    if progress("exact Hessian", IterationInfo(k % 100, 0.0, 0.0, 0.0)):
+                        asked.append(k)
+                        break
+                self.warm_clean = not asked
+            return super().predict(surface, guess)
+
+    service = Stopping(True)
+    neighbour = SimpleNamespace(surface=Surface(SurfaceKind.TREADMILL, 1.2), half="half at 1.2")
+    result = predict_from_neighbour(service, Surface(SurfaceKind.TREADMILL, 1.8), neighbour, None, max_iterations=250)
+    # iterations 1-99, 101-199 and 201-252 of three phases: the 250th at k = 252
+    assert asked == [252] and service.guesses == ["half at 1.2", None]
+    assert result.measures["objective"] == 0.032 and "warm_attempt" in result.measures
+    asked.clear()
+    uncapped = Stopping(True)
+    assert predict_from_neighbour(uncapped, Surface(SurfaceKind.TREADMILL, 1.8), neighbour).measures["objective"] == 0.0569
+    assert asked == [] and uncapped.guesses == ["half at 1.2"]

@@ -43,15 +43,25 @@ def descended_cleanly(result: GaitResult) -> bool:
     return bool(result.measures["converged"]) and all(p["status"] in SUCCEEDED for p in phases)
 
 
-def predict_from_neighbour(service: GaitService, surface, neighbour: GaitResult, progress=None) -> GaitResult:
+def predict_from_neighbour(service: GaitService, surface, neighbour: GaitResult, progress=None,
+                           max_iterations: int | None = None) -> GaitResult:
     """The prediction on `surface` warm-started from a neighbour's result. When that descent
     did not succeed in every phase, the cold prediction too, and the lower converged objective
     of the two is kept: a far neighbour's optimum can lead IPOPT astray where a cold start
     converges (1.8 m/s from 1.2 m/s at 50 intervals with the study's bounds, 2026-12-18: the
     exact phase stopped at 1500 iterations, then the polish in the treadmill frame converged to
-    0.0569 after 475 more). The attempt not kept is in measures["warm_attempt"] or
-    measures["cold_attempt"] (status, iterations, objective; from_mps for the warm one)."""
-    warm = service.predict(surface, neighbour.half, progress)
+    0.0569 after 475 more). The warm descent is stopped once it has taken max_iterations IPOPT
+    iterations over all its phases (None: no cap), and then counts as not clean. The attempt
+    not kept is in measures["warm_attempt"] or measures["cold_attempt"] (status, iterations,
+    objective; from_mps for the warm one)."""
+    taken = [0]
+
+    def warm_progress(stage, info):
+        taken[0] += info is not None and info.iteration > 0
+        stop = progress(stage, info) if progress else None
+        return stop or (max_iterations is not None and taken[0] >= max_iterations)
+
+    warm = service.predict(surface, neighbour.half, warm_progress)
     if descended_cleanly(warm):
         return warm
     cold = service.predict(surface, None, (lambda stage, info: progress(f"cold, {stage}", info)) if progress else None)
@@ -83,7 +93,8 @@ def run_study(block_model, block_study: BlockStudy, service: GaitService, study:
     for speed in sorted((s for s in study.belt_speeds if s != middle), key=lambda s: abs(s - middle)):
         neighbour = min(out.treadmill, key=lambda s: abs(s - speed))
         out.treadmill[speed] = predict_from_neighbour(service, belts[speed], out.treadmill[neighbour],
-                                                      _stage(progress, f"treadmill {speed:g}"))
+                                                      _stage(progress, f"treadmill {speed:g}"),
+                                                      study.warm_max_iterations)
     out.treadmill = dict(sorted(out.treadmill.items()))
     tracking = mid.tracking
     if tracking is None:  # the cold start did not pass through the tracking solution

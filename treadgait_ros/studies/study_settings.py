@@ -10,12 +10,15 @@ from treadgait_ros.settings import default_parameters
 
 @dataclass(frozen=True)
 class StudySettings:
-    """Belt speeds [m/s] of the study, its comfortable speed [m/s] (one of them) and the
-    half-cycle duration bounds [s] its gait problems use instead of config/gait.yaml's."""
+    """Belt speeds [m/s] of the study, its comfortable speed [m/s] (one of them), the
+    half-cycle duration bounds [s] its gait problems use instead of config/gait.yaml's, and the
+    IPOPT iterations after which a warm start from a neighbouring speed is given up for a cold
+    one (paper_study.predict_from_neighbour)."""
 
     belt_speeds: tuple[float, ...]
     comfortable_speed: float
     step_time_bounds: tuple[float, float]
+    warm_max_iterations: int
 
     def gait_settings(self, gait: GaitSettings) -> GaitSettings:
         """`gait` with the study's step-time bounds (its speeds are requests: checked by the
@@ -38,6 +41,7 @@ def load_study_settings(params: dict | None = None) -> StudySettings:
         speeds = _numbers(params, "belt_speeds")
         bounds = _numbers(params, "step_time_bounds")
         comfortable = params["comfortable_speed"]
+        cap = params["warm_max_iterations"]
     except KeyError as err:
         raise InputError(f"study settings lack {err}") from None
     if len(speeds) < 2 or len(set(speeds)) != len(speeds):
@@ -49,4 +53,6 @@ def load_study_settings(params: dict | None = None) -> StudySettings:
     if len(bounds) != 2 or not 0 < bounds[0] < bounds[1]:
         raise InputError(f"study settings: step_time_bounds must be [lower, upper] with "
                          f"0 < lower < upper, got {list(bounds)}")
-    return StudySettings(tuple(sorted(speeds)), float(comfortable), bounds)
+    if isinstance(cap, bool) or not isinstance(cap, int) or cap < 1:
+        raise InputError(f"study settings: warm_max_iterations must be a positive integer, got {cap!r}")
+    return StudySettings(tuple(sorted(speeds)), float(comfortable), bounds, cap)
