@@ -187,8 +187,21 @@ def test_unsupported_path_elements(tmp_path, repo):
         read_osim(_variant(tmp_path, "<PathWrapSet>\n\t\t\t\t\t\t\t<objects />", wrap, arm))
     with pytest.raises(ModelError, match="PiecewiseLinearFunction"):
         read_osim(_variant(tmp_path, "Constant>", "PiecewiseLinearFunction>", arm))
-    with pytest.raises(ModelError, match="compliant tendons"):
-        read_osim(_variant(tmp_path, "<ignore_tendon_compliance>true", "<ignore_tendon_compliance>false", arm))
+
+
+
+def test_compliant_tendons_are_read(tmp_path, repo):
+    """ignore_tendon_compliance false makes a muscle compliant, with its file's tendon strain at
+    one normalized force (0.049, OpenSim's default, when absent)."""
+    arm = repo / "test" / "data" / "two_link_arm.osim"
+    rigid = read_osim(arm)
+    assert all(m.ignore_tendon_compliance for m in rigid.muscles)
+    compliant = read_osim(_variant(tmp_path, "<ignore_tendon_compliance>true", "<ignore_tendon_compliance>false", arm))
+    assert not any(m.ignore_tendon_compliance for m in compliant.muscles)
+    assert all(m.tendon_strain_at_one_norm_force == pytest.approx(0.049) for m in compliant.muscles)
+    gait = read_osim(GAIT_MODEL)
+    assert all(m.ignore_tendon_compliance and m.tendon_strain_at_one_norm_force == pytest.approx(0.049)
+               for m in gait.muscles)
 
 
 def test_missing_and_malformed_files(tmp_path):

@@ -5,7 +5,8 @@ Public API (SI units, angles in rad, OpenSim frames: ground y up, x forward, z t
     from treadgait_ros.models import load_model, ModelEdits
     model = load_model(path, edits=None)          # -> Model; raises ModelError / InputError
     GAIT_MODEL: Path of the bundled 2D_gait.osim (treadgait_ros/data/moco2d/)
-    edits = ModelEdits(muscle_force_scale={"soleus_r": 0.5}, mass_scale=1.1)
+    edits = ModelEdits(muscle_force_scale={"soleus_r": 0.5}, mass_scale=1.1,
+                       compliant_tendons=("soleus_r", "soleus_l"))   # or ("all",)
     edits = ModelEdits.from_yaml(path)            # see config/model_edits_example.yaml
 
 Names and sizes, in the .osim's order:
@@ -22,6 +23,9 @@ Names and sizes, in the .osim's order:
         optimal_fiber_length, tendon_slack_length, pennation_angle_at_optimal,
         max_contraction_velocity, activation/deactivation time constants, ...)
     model.spec: the plain-data ModelSpec the Model was built from (after edits)
+    model.compliant: indices of the muscles with a compliant tendon (ignore_tendon_compliance
+        false in the file, or ModelEdits(compliant_tendons=...)); model.compliant_names,
+        model.n_compliant
 
 CasADi functions (casadi.Function built from SX: call them on numbers, SX or MX, or
 `.map(N)` them over a mesh).  Column vectors: q, qd, qdd (nq,), a and e (n_muscles,),
@@ -47,6 +51,22 @@ a vector puts the feet on belts of their own: split belts):
     model.dynamics_residual_in(q, qd, qdd, a, u, belt_velocity, gravity) -> (nq,)
         the same in a gravity field `gravity` (3,) [m/s^2, ground] of the call's (a grade's:
         problems/surface.graded_gravity); with model.gravity, dynamics_residual.
+    Compliant tendons (models/muscle.py; ft (n_compliant,) normalized tendon forces [max
+    isometric forces], dft their time derivatives [1/s]; with no compliant muscle these are the
+    rigid functions with empty ft / dft):
+    model.tendon_forces(a, ft, q, qd) -> (n_muscles,) [N]: max_isometric_force x ft for the
+        compliant muscles, muscle_forces' rigid ones for the others
+    model.tendon_generalized_forces(a, ft, q, qd) -> (nq,)
+    model.tendon_equilibrium(a, ft, dft, q, qd) -> (n_compliant,) fiber-tendon equilibrium
+        residual [max isometric forces]: ft minus the fiber force along the tendon
+    model.compliant_fibers(ft, dft, q, qd) -> (lm_norm, vm_norm, tendon_length [m]), each
+        (n_compliant,): normalized fiber length and speed [max contraction velocities]
+    model.metabolic_rates_tendons(e, a, ft, dft, q, qd) -> (n_muscles,) [W]: metabolic_rates with
+        the compliant muscles' fibers
+    model.rigid_normalized_tendon_forces(a, q, qd) -> (n_compliant,): the rigid tendon's ft
+        (a guess)
+    model.dynamics_residual_tendons(q, qd, qdd, a, ft, u, belt_velocity) -> (nq,), and
+    model.dynamics_residual_tendons_in(..., gravity): dynamics_residual(_in) with tendon_forces
     model.point_position(body, point_in_body) -> Function q -> (3,) in ground [m]
     model.point_velocity(body, point_in_body) -> Function (q, qd) -> (3,) [m/s]
     model.com_position(q) -> (3,); model.com_velocity(q, qd) -> (3,)

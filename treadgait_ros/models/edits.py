@@ -8,6 +8,7 @@ YAML (config/model_edits_example.yaml, config/model_edits_soft_heels.yaml), ROS 
         muscle_force_scale: {soleus_r: 0.5}  # max_isometric_force times 0.5
         contact_stiffness_scale: {contactHeel_r: 0.5}    # SmoothSphereHalfSpaceForce stiffness x 0.5
         contact_dissipation_scale: {contactHeel_r: 2.0}  # its dissipation x 2
+        compliant_tendons: [soleus_r, soleus_l]          # these muscles' tendons compliant ("all": every one)
 """
 from __future__ import annotations
 
@@ -47,9 +48,16 @@ class ModelEdits:
     mass_scale: float = 1.0
     contact_stiffness_scale: dict[str, float] = field(default_factory=dict)
     contact_dissipation_scale: dict[str, float] = field(default_factory=dict)
+    # muscles whose tendon becomes compliant (ignore_tendon_compliance false, the strain at one
+    # normalized force the .osim file's); ("all",) for every muscle
+    compliant_tendons: tuple[str, ...] = ()
 
     def __post_init__(self):
         object.__setattr__(self, "mass_scale", _positive(self.mass_scale, "mass_scale"))
+        tendons = self.compliant_tendons
+        if isinstance(tendons, str) or not all(isinstance(n, str) for n in (tendons or ())):
+            raise InputError(f"compliant_tendons must list muscle names (or 'all'), got {tendons!r}")
+        object.__setattr__(self, "compliant_tendons", tuple(sorted(set(tendons or ()))))
         for what in SCALE_MAPS:
             scales = getattr(self, what)
             if not isinstance(scales, dict):
@@ -66,11 +74,12 @@ class ModelEdits:
         params = (data.get(YAML_NODE) or {}).get("ros__parameters") if isinstance(data, dict) else None
         if not isinstance(params, dict):
             raise InputError(f"{path}: expected '{YAML_NODE}: {{ros__parameters: {{...}}}}'")
-        unknown = set(params) - {"mass_scale", *SCALE_MAPS}
+        unknown = set(params) - {"mass_scale", "compliant_tendons", *SCALE_MAPS}
         if unknown:
             raise InputError(f"{path}: unknown model edit(s) {sorted(unknown)} "
-                             f"(known: mass_scale, {', '.join(SCALE_MAPS)})")
+                             f"(known: mass_scale, compliant_tendons, {', '.join(SCALE_MAPS)})")
         return cls(mass_scale=params.get("mass_scale", 1.0),
+                   compliant_tendons=tuple(params.get("compliant_tendons") or ()),
                    **{what: params.get(what) or {} for what in SCALE_MAPS})
 
     @classmethod
@@ -93,7 +102,8 @@ class ModelEdits:
             for name, factor in getattr(other, what).items():
                 scales[name] = scales.get(name, 1.0) * factor
             maps[what] = scales
-        return ModelEdits(mass_scale=self.mass_scale * other.mass_scale, **maps)
+        return ModelEdits(mass_scale=self.mass_scale * other.mass_scale,
+                          compliant_tendons=self.compliant_tendons + other.compliant_tendons, **maps)
 
     def apply(self, spec: ModelSpec) -> ModelSpec:
         """The edited spec; InputError for a muscle or contact name the model does not have."""
@@ -109,9 +119,15 @@ class ModelEdits:
             dataclasses.replace(c, stiffness=c.stiffness * self.contact_stiffness_scale.get(c.name, 1.0),
                                 dissipation=c.dissipation * self.contact_dissipation_scale.get(c.name, 1.0))
             for c in spec.contacts)
+        compliant = set(muscle_names) if "all" in self.compliant_tendons else set(self.compliant_tendons)
+        unknown = sorted(compliant - set(muscle_names))
+        if unknown:
+            raise InputError(f"compliant_tendons: unknown muscle(s) {unknown} in model "
+                             f"'{spec.name}' (muscles: {', '.join(muscle_names) or 'none'})")
         muscles = tuple(
             dataclasses.replace(m, max_isometric_force=m.max_isometric_force
-                                * self.muscle_force_scale.get(m.name, 1.0))
+                                * self.muscle_force_scale.get(m.name, 1.0),
+                                ignore_tendon_compliance=m.ignore_tendon_compliance and m.name not in compliant)
             for m in spec.muscles)
         s = self.mass_scale
         bodies = tuple(dataclasses.replace(b, mass=b.mass * s,
@@ -125,8 +141,11 @@ class ModelEdits:
         stay as they were)."""
         facts = {"muscle_force_scale": dict(self.muscle_force_scale), "mass_scale": self.mass_scale}
         facts.update({what: dict(getattr(self, what)) for what in SCALE_MAPS[1:] if getattr(self, what)})
+        if self.compliant_tendons:
+            facts["compliant_tendons"] = list(self.compliant_tendons)
         return facts
 
     def as_dict(self) -> dict:
         """Plain data (JSON-able), e.g. to hand to the OpenSim oracle."""
-        return {"mass_scale": self.mass_scale, **{what: dict(getattr(self, what)) for what in SCALE_MAPS}}
+        return {"mass_scale": self.mass_scale, "compliant_tendons": list(self.compliant_tendons),
+                **{what: dict(getattr(self, what)) for what in SCALE_MAPS}}

@@ -61,11 +61,16 @@ def fiber_length_dependence(lm_norm):
     return 0.5 + _ramp(lm_norm - 0.5) - 3.0 * _ramp(lm_norm - 1.0) + 2.0 * _ramp(lm_norm - 1.5)
 
 
-def metabolic_rate_expr(m: MuscleSpec, excitation, activation, mt_length, mt_speed):
+def metabolic_rate_expr(m: MuscleSpec, excitation, activation, mt_length, mt_speed, fiber=None):
     """Metabolic energy rate [W] of one muscle (module docstring) at excitation and activation
-    in [0, 1], muscle-tendon length [m] and lengthening speed [m/s]."""
+    in [0, 1], muscle-tendon length [m] and lengthening speed [m/s]; `fiber`: (normalized fiber
+    length, normalized fiber speed) of a compliant tendon's fiber instead of the rigid tendon's."""
     mass = muscle_mass(m)
-    lm_norm, _, vm, vm_norm = fiber_kinematics(m, mt_length, mt_speed)
+    if fiber is None:
+        lm_norm, _, vm, vm_norm = fiber_kinematics(m, mt_length, mt_speed)
+    else:
+        lm_norm, vm_norm = fiber
+        vm = vm_norm * m.max_contraction_velocity * m.optimal_fiber_length
     active_norm, passive_norm = normalized_fiber_forces(m, activation, lm_norm, vm_norm)
     active = m.max_isometric_force * active_norm
     passive = m.max_isometric_force * (passive_norm + m.fiber_damping * vm_norm)

@@ -49,6 +49,11 @@ class Model:
                                         np.array([a.max_control for a in spec.actuators]))
         self.muscle_control_bounds = (np.array([m.min_control for m in spec.muscles]),
                                       np.array([m.max_control for m in spec.muscles]))
+        # muscles with a compliant tendon (ignore_tendon_compliance false), in model order: each
+        # has a normalized tendon force state (models/muscle.py)
+        self.compliant = tuple(i for i, m in enumerate(spec.muscles) if not m.ignore_tendon_compliance)
+        self.compliant_names = [self.muscle_names[i] for i in self.compliant]
+        self.n_compliant = len(self.compliant)
         self._build()
 
     # --- lookups ---------------------------------------------------------------------
@@ -141,6 +146,41 @@ class Model:
         self.muscle_generalized_forces = fn("muscle_generalized_forces", [a, q, qd],
                                             [tau_muscles], ["a", "q", "qd"], ["tau"])
 
+        # Compliant tendons: ft (n_compliant,) normalized tendon forces (states), dft their time
+        # derivatives [1/s]. The tendon force of such a muscle is max_isometric_force * ft; the
+        # others keep the rigid-tendon force above. With no compliant muscle these equal the
+        # rigid functions.
+        ft = ca.SX.sym("ft", self.n_compliant)
+        dft = ca.SX.sym("dft", self.n_compliant)
+        forces_c = ca.SX(forces) if spec.muscles else ca.SX(0, 1)
+        equilibrium, lm_c, vm_c, lt_c = [], [], [], []
+        energy_c = ca.SX(energy) if spec.muscles else ca.SX(0, 1)
+        for j, i in enumerate(self.compliant):
+            m = spec.muscles[i]
+            forces_c[i] = m.max_isometric_force * ft[j]
+            equilibrium.append(muscle.tendon_equilibrium_residual(m, a[i], lengths[i], speeds[i], ft[j], dft[j]))
+            lm, _, vm, lt, _ = muscle.compliant_fiber_kinematics(m, lengths[i], speeds[i], ft[j], dft[j])
+            lm_c.append(lm)
+            vm_c.append(vm)
+            lt_c.append(lt)
+            energy_c[i] = metabolics.metabolic_rate_expr(m, e[i], a[i], lengths[i], speeds[i], (lm, vm))
+        tau_muscles_c = ca.mtimes(arms.T, forces_c) if spec.muscles else ca.SX.zeros(self.nq)
+        column = (lambda items: ca.vertcat(*items)) if self.compliant else (lambda items: ca.SX(0, 1))
+        self.tendon_forces = fn("tendon_forces", [a, ft, q, qd], [forces_c], ["a", "ft", "q", "qd"],
+                                ["tendon_force"])
+        self.tendon_generalized_forces = fn("tendon_generalized_forces", [a, ft, q, qd], [tau_muscles_c],
+                                            ["a", "ft", "q", "qd"], ["tau"])
+        self.tendon_equilibrium = fn("tendon_equilibrium", [a, ft, dft, q, qd], [column(equilibrium)],
+                                     ["a", "ft", "dft", "q", "qd"], ["residual"])
+        self.compliant_fibers = fn("compliant_fibers", [ft, dft, q, qd], [column(lm_c), column(vm_c), column(lt_c)],
+                                   ["ft", "dft", "q", "qd"], ["lm_norm", "vm_norm", "tendon_length"])
+        self.metabolic_rates_tendons = fn("metabolic_rates_tendons", [e, a, ft, dft, q, qd], [energy_c],
+                                          ["e", "a", "ft", "dft", "q", "qd"], ["edot"])
+        self.rigid_normalized_tendon_forces = fn(
+            "rigid_normalized_tendon_forces", [a, q, qd],
+            [column([forces[i] / spec.muscles[i].max_isometric_force for i in self.compliant])],
+            ["a", "q", "qd"], ["ft"])
+
         # Actuators.
         tau_act = ca.SX.zeros(self.nq)
         for i, act in enumerate(spec.actuators):
@@ -180,6 +220,13 @@ class Model:
         graded = tau_muscles + tau_act + tau_contact - mb.inverse_dynamics_expr(g)
         self.dynamics_residual_in = fn("dynamics_residual_in", [q, qd, qdd, a, u, vb, g], [graded],
                                        ["q", "qd", "qdd", "a", "u", "belt_velocity", "gravity"], ["residual"])
+        residual_c = tau_muscles_c + tau_act + tau_contact - tau
+        self.dynamics_residual_tendons = fn("dynamics_residual_tendons", [q, qd, qdd, a, ft, u, vb], [residual_c],
+                                            ["q", "qd", "qdd", "a", "ft", "u", "belt_velocity"], ["residual"])
+        graded_c = tau_muscles_c + tau_act + tau_contact - mb.inverse_dynamics_expr(g)
+        self.dynamics_residual_tendons_in = fn(
+            "dynamics_residual_tendons_in", [q, qd, qdd, a, ft, u, vb, g], [graded_c],
+            ["q", "qd", "qdd", "a", "ft", "u", "belt_velocity", "gravity"], ["residual"])
 
     def exact_muscle_tendon_lengths(self) -> ca.Function:
         """Function q -> OpenSim's non-smooth lengths (hard conditional-point switches),

@@ -1,4 +1,4 @@
-"""DeGrooteFregly2016Muscle with a rigid tendon, and its activation dynamics (CasADi).
+"""DeGrooteFregly2016Muscle with a rigid or a compliant tendon, and its activation dynamics (CasADi).
 
 As opensim-core's DeGrooteFregly2016Muscle (ignore_tendon_compliance = true):
   fiber length along the tendon  lMT - lTs, fiber width  w = lMopt sin(alpha_opt),
@@ -8,6 +8,13 @@ As opensim-core's DeGrooteFregly2016Muscle (ignore_tendon_compliance = true):
 Activation (De Groote et al. 2016 with OpenSim's tanh smoothing b):
   f = tanh(b (e - a)) / 2, z = 1/2 + 3a/2,
   da/dt = ((f + 1/2) / (tau_a z) + (1/2 - f) z / tau_d) (e - a)  [1/s].
+Compliant tendon (ignore_tendon_compliance = false), in the implicit form of De Groote et al.
+2016 (formulation 3) that Moco solves (tendon_compliance_dynamics_mode 'implicit'): the
+normalized tendon force ft is a state, its time derivative dft a control, and
+  ft - (a fL fV + fPE + damping vMn) cos(alpha) = 0
+a path constraint, the fiber's length and speed following from the tendon's (lT = lTs fT^-1(ft),
+vT = lTs dft / fT'); tendon force = Fmax ft [N]. Curve and bounds as opensim-core's
+DeGrooteFregly2016Muscle.h (below; test/test_tendon_compliance.py checks it against OpenSim).
 """
 from __future__ import annotations
 
@@ -82,3 +89,60 @@ def activation_rate_expr(m: MuscleSpec, excitation, activation):
     z = 0.5 + 1.5 * activation
     rate = (f + 0.5) / (m.activation_time_constant * z) + (0.5 - f) * z / m.deactivation_time_constant
     return rate * (excitation - activation)
+
+
+# --- compliant tendon (implicit form of De Groote et al. 2016, as Moco solves it) -------------
+# Tendon force-length curve of opensim-core's DeGrooteFregly2016Muscle.h (c2 = c3 so that the
+# force is 0 at zero strain; De Groote et al. 2016 had 0.995 and 0.250):
+#   fT(lTn) = c1 exp(kT (lTn - c2)) - c3,  kT = ln((1 + c3) / c1) / (1 + strain_at_one - c2),
+# lTn the tendon length in tendon slack lengths, fT the tendon force in max isometric forces.
+TENDON_C1, TENDON_C2, TENDON_C3 = 0.200, 1.0, 0.200
+# Bounds of the normalized tendon force state (opensim-core's m_min/maxNormTendonForce).
+MIN_NORM_TENDON_FORCE, MAX_NORM_TENDON_FORCE = 0.0, 5.0
+
+
+def tendon_stiffness_parameter(strain_at_one: float) -> float:
+    """kT of the tendon force-length curve, dimensionless: fT(1 + strain_at_one) = 1."""
+    return float(np.log((1.0 + TENDON_C3) / TENDON_C1) / (1.0 + strain_at_one - TENDON_C2))
+
+
+def tendon_force_length(lt_norm, strain_at_one: float):
+    """Normalized tendon force fT (max isometric forces) at tendon length lt_norm (slack lengths)."""
+    k = tendon_stiffness_parameter(strain_at_one)
+    return TENDON_C1 * ca.exp(k * (lt_norm - TENDON_C2)) - TENDON_C3
+
+
+def tendon_length_at_force(ft_norm, strain_at_one: float):
+    """The inverse curve: tendon length (slack lengths) at normalized tendon force ft_norm."""
+    k = tendon_stiffness_parameter(strain_at_one)
+    return ca.log((ft_norm + TENDON_C3) / TENDON_C1) / k + TENDON_C2
+
+
+def compliant_fiber_kinematics(m: MuscleSpec, mt_length, mt_speed, ft_norm, dft_norm):
+    """(normalized fiber length, cos of the pennation angle, normalized fiber speed [max
+    contraction velocities], tendon length [m], tendon lengthening speed [m/s]) of a
+    compliant-tendon muscle at muscle-tendon length [m] and lengthening speed [m/s], with
+    normalized tendon force ft_norm and its time derivative dft_norm [1/s]:
+      lT = lTs fT^-1(ft), vT = lTs dft / fT'(lT / lTs)  (differentiating fT(lT / lTs) in time),
+      fiber along the tendon lMT - lT, its speed vMT - vT, projected on the fiber by cos(alpha)."""
+    strain = m.tendon_strain_at_one_norm_force
+    k = tendon_stiffness_parameter(strain)
+    lt_norm = tendon_length_at_force(ft_norm, strain)
+    # fT'(lTn) = c1 kT exp(kT (lTn - c2)) = kT (fT + c3)
+    vt_norm = dft_norm / (k * (ft_norm + TENDON_C3))
+    lt, vt = m.tendon_slack_length * lt_norm, m.tendon_slack_length * vt_norm
+    width = m.optimal_fiber_length * np.sin(m.pennation_angle_at_optimal)
+    along = mt_length - lt
+    lm = ca.sqrt(along ** 2 + width ** 2)
+    cos_alpha = along / lm
+    vm = (mt_speed - vt) * cos_alpha
+    vm_norm = vm / (m.max_contraction_velocity * m.optimal_fiber_length)
+    return lm / m.optimal_fiber_length, cos_alpha, vm_norm, lt, vt
+
+
+def tendon_equilibrium_residual(m: MuscleSpec, activation, mt_length, mt_speed, ft_norm, dft_norm):
+    """Fiber-tendon equilibrium residual, in max isometric forces: normalized tendon force minus
+    the fiber force along the tendon (opensim-core's calcEquilibriumResidual); 0 on the path."""
+    lm_norm, cos_alpha, vm_norm, _, _ = compliant_fiber_kinematics(m, mt_length, mt_speed, ft_norm, dft_norm)
+    active, passive = normalized_fiber_forces(m, activation, lm_norm, vm_norm)
+    return ft_norm - (active + passive + m.fiber_damping * vm_norm) * cos_alpha

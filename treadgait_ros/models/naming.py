@@ -41,3 +41,14 @@ def control_path(name: str) -> str:
 def activation_path(muscle: str) -> str:
     """State name of a muscle's activation."""
     return f"/{muscle}/activation"
+
+
+def tendon_force_path(muscle: str) -> str:
+    """State name of a compliant muscle's normalized tendon force (max isometric forces)."""
+    return f"/{muscle}/normalized_tendon_force"
+
+
+def tendon_force_rate_path(muscle: str) -> str:
+    """Control name of the time derivative of a compliant muscle's normalized tendon force
+    (1/s; Moco's implicitderiv_normalized_tendon_force)."""
+    return f"/{muscle}/implicitderiv_normalized_tendon_force"

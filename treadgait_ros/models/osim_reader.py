@@ -395,7 +395,6 @@ class _Reader:
                          "tendon_compliance_dynamics_mode", "activation_dynamics_smoothing",
                          "appliesForce"})
         p.require_true("appliesForce", True, "disabled forces")
-        p.require_true("ignore_tendon_compliance", False, "compliant tendons: rigid tendon only")
         p.require_false("ignore_activation_dynamics", "activation dynamics are always modelled")
         if p.get("GeometryPath") is None:
             raise ModelError(f"{p.where}: missing <GeometryPath> (only GeometryPath is supported)")
@@ -405,9 +404,12 @@ class _Reader:
             "pennation_angle_at_optimal", "max_contraction_velocity", "activation_time_constant",
             "deactivation_time_constant", "default_activation", "active_force_width_scale",
             "fiber_damping", "passive_fiber_strain_at_one_norm_force",
-            "activation_dynamics_smoothing", "min_control", "max_control")}
+            "tendon_strain_at_one_norm_force", "activation_dynamics_smoothing", "min_control",
+            "max_control")}
+        # a compliant tendon is solved in the implicit form whatever tendon_compliance_dynamics_mode says
         return MuscleSpec(obj.get("name"), self._path(p.get("GeometryPath"), p.where),
                           ignore_passive_fiber_force=p.bool("ignore_passive_fiber_force", False),
+                          ignore_tendon_compliance=p.bool("ignore_tendon_compliance", False),
                           **floats)
 
     def _path(self, gp: ET.Element, where: str) -> tuple[PathPointSpec, ...]:

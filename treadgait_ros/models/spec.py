@@ -97,8 +97,11 @@ class PathPointSpec:
 
 @dataclass(frozen=True)
 class MuscleSpec:
-    """DeGrooteFregly2016Muscle with a rigid tendon (forces in N, lengths in m, times in s;
-    max_contraction_velocity in optimal fiber lengths per second)."""
+    """DeGrooteFregly2016Muscle (forces in N, lengths in m, times in s;
+    max_contraction_velocity in optimal fiber lengths per second). Rigid tendon unless
+    ignore_tendon_compliance is False: then the tendon stretches by
+    tendon_strain_at_one_norm_force (of its slack length) at max_isometric_force, and the
+    muscle has a normalized tendon force state (models/muscle.py)."""
 
     name: str
     path: tuple[PathPointSpec, ...]
@@ -114,6 +117,8 @@ class MuscleSpec:
     fiber_damping: float = 0.0
     passive_fiber_strain_at_one_norm_force: float = 0.6
     ignore_passive_fiber_force: bool = False
+    ignore_tendon_compliance: bool = True
+    tendon_strain_at_one_norm_force: float = 0.049
     activation_dynamics_smoothing: float = 0.1
     min_control: float = 0.0
     max_control: float = 1.0

@@ -16,6 +16,11 @@ with it metabolic_parts: its activation, maintenance, shortening and work rates,
 x 4), contact_force and contact_torque on the sphere's body (N, contacts, 3; torque about the
 body origin, ground frame), com_position, com_velocity, total_mass,
 inverse_dynamics_seconds (mean wall time of one InverseDynamicsSolver.solve).
+Compliant tendons (edits' compliant_tendons, or ignore_tendon_compliance false in the file) are
+solved in Moco's implicit mode; quantity `tendon_equilibrium`, with arrays ft and dft (N x
+muscles: normalized tendon force and its derivative, 1/s), gives per compliant muscle (NaN for
+rigid ones) tendon_equilibrium_residual (getEquilibriumResidual), tendon_force [N],
+tendon_length [m], normalized_fiber_length and normalized_fiber_velocity.
 """
 import json
 import sys
@@ -38,6 +43,13 @@ def _muscles(model):
 
 def _apply_edits(model, edits):
     muscles = _muscles(model)
+    compliant = edits.get("compliant_tendons", [])
+    for name in (muscles if "all" in compliant else compliant):
+        osim.DeGrooteFregly2016Muscle.safeDownCast(muscles[name]).set_ignore_tendon_compliance(False)
+    for muscle in muscles.values():
+        dgf = osim.DeGrooteFregly2016Muscle.safeDownCast(muscle)
+        if dgf is not None and not dgf.get_ignore_tendon_compliance():
+            dgf.set_tendon_compliance_dynamics_mode("implicit")
     for name, factor in edits.get("muscle_force_scale", {}).items():
         muscle = muscles[name]
         muscle.setMaxIsometricForce(muscle.getMaxIsometricForce() * factor)
@@ -195,6 +207,30 @@ def run(settings, arrays):
         if metabolics:
             out["metabolic_parts"] = res["metabolic_parts"]
         out["total_mass"] = np.array(model.getTotalMass(state))
+
+    if "tendon_equilibrium" in wanted:
+        keys = ("tendon_equilibrium_residual", "tendon_force", "tendon_length", "normalized_fiber_length",
+                "normalized_fiber_velocity")
+        res = {key: np.full((n, nm), np.nan) for key in keys}
+        dgf = [osim.DeGrooteFregly2016Muscle.safeDownCast(m) for m in muscles]
+        compliant = [j for j, m in enumerate(dgf) if m is not None and not m.get_ignore_tendon_compliance()]
+        for k in range(n):
+            _set_state(model, state, coords, q[k], qd[k])
+            for j, m in enumerate(muscles):
+                m.setActivation(state, float(arrays["a"][k, j]))
+            for j in compliant:
+                dgf[j].setNormalizedTendonForce(state, float(arrays["ft"][k, j]))
+                dgf[j].setDiscreteVariableValue(state, dgf[j].getImplicitDynamicsDerivativeName(),
+                                                float(arrays["dft"][k, j]))
+            model.realizeDynamics(state)
+            for j in compliant:
+                m = dgf[j]
+                res["tendon_equilibrium_residual"][k, j] = m.getEquilibriumResidual(state)
+                res["tendon_force"][k, j] = m.getTendonForce(state)
+                res["tendon_length"][k, j] = m.getTendonLength(state)
+                res["normalized_fiber_length"][k, j] = m.getNormalizedFiberLength(state)
+                res["normalized_fiber_velocity"][k, j] = m.getNormalizedFiberVelocity(state)
+        out.update(res)
 
     if "contact_qd" in arrays and nc:
         shifted = np.zeros((n, nc, 3))

@@ -41,12 +41,14 @@ def clean_env() -> dict[str, str]:
 def run_opensim(model_path: str | Path, coordinate_names, muscle_names, contact_names,
                 quantities, q, qd=None, qdd=None, a=None, e=None, contact_qd=None,
                 edits: dict | None = None, timing_repeats: int = 0,
-                timeout: float = 1800.0) -> dict[str, np.ndarray]:
+                timeout: float = 1800.0, ft=None, dft=None) -> dict[str, np.ndarray]:
     """Evaluate `quantities` (see opensim_worker.py) with OpenSim at N states.
 
     q, qd, qdd: (N, nq) in the order of coordinate_names; a, e: (N, n_muscles) in the
     order of muscle_names; contact_qd: optional (N, nq) speeds for a second contact-force
-    evaluation; edits: ModelEdits.as_dict(). Returns arrays keyed by quantity.
+    evaluation; edits: ModelEdits.as_dict(); ft, dft: (N, n_muscles) normalized tendon
+    forces and their derivatives [1/s] of the compliant muscles (quantity tendon_equilibrium;
+    ignored for rigid ones). Returns arrays keyed by quantity.
     """
     q = np.atleast_2d(np.asarray(q, float))
     n = len(q)
@@ -58,6 +60,8 @@ def run_opensim(model_path: str | Path, coordinate_names, muscle_names, contact_
               "e": zeros_m if e is None else np.asarray(e, float)}
     if contact_qd is not None:
         arrays["contact_qd"] = np.asarray(contact_qd, float)
+    arrays["ft"] = zeros_m if ft is None else np.asarray(ft, float)
+    arrays["dft"] = zeros_m if dft is None else np.asarray(dft, float)
     settings = {"model": str(Path(model_path).resolve()), "edits": edits or {},
                 "quantities": list(quantities), "timing_repeats": int(timing_repeats),
                 "coordinate_names": list(coordinate_names), "muscle_names": list(muscle_names),

@@ -11,7 +11,8 @@ from treadgait_ros.collocation import Solution
 from treadgait_ros.collocation.solution import der_name
 from treadgait_ros.io.sto import StoTable
 from treadgait_ros.problems.gait_structure import GaitStructure
-from treadgait_ros.models.naming import activation_path, control_path, coordinate_kinds, speed_path, value_path
+from treadgait_ros.models.naming import (activation_path, control_path, coordinate_kinds, speed_path,
+                                         tendon_force_path, tendon_force_rate_path, value_path)
 
 
 def reference_guess(model, reference: StoTable, structure: GaitStructure, *, treadmill: bool,
@@ -34,7 +35,29 @@ def reference_guess(model, reference: StoTable, structure: GaitStructure, *, tre
         controls[control_path(m)] = np.full(time.size, activation)
     for n in model.actuator_names:
         controls[control_path(n)] = np.zeros(time.size)
-    return Solution(time=time, states=states, controls=controls)
+    return with_tendon_forces(Solution(time=time, states=states, controls=controls), model)
+
+
+def with_tendon_forces(solution: Solution, model) -> Solution:
+    """The solution with a normalized tendon force state (and its rate control, 1/s) for each
+    compliant muscle it lacks (a rigid-tendon solution, the reference): the rigid tendon's
+    normalized force at its activations and coordinates, within [0.001, 5]; itself when none
+    is missing."""
+    missing = [i for i, m in zip(model.compliant, model.compliant_names)
+               if tendon_force_path(m) not in solution.states]
+    if not missing:
+        return solution
+    out = solution.interpolate(solution.time)
+    n = solution.time.size
+    q = np.array([solution[value_path(model, c)] for c in model.coordinate_names])
+    qd = np.array([solution[speed_path(model, c)] for c in model.coordinate_names])
+    a = np.array([solution[activation_path(m)] for m in model.muscle_names])
+    ft = np.clip(np.asarray(model.rigid_normalized_tendon_forces.map(n)(a, q, qd)), 1e-3, 5.0)
+    for j, (i, name) in enumerate(zip(model.compliant, model.compliant_names)):
+        if i in missing:
+            out.states[tendon_force_path(name)] = ft[j]
+            out.controls[tendon_force_rate_path(name)] = np.gradient(ft[j], solution.time) if n > 1 else np.zeros(n)
+    return out
 
 
 def perturbed(guess: Solution, model, structure: GaitStructure, rng: np.random.Generator,
@@ -80,6 +103,8 @@ def time_scaled(solution: Solution, model, factor: float) -> Solution:
     accelerations = {der_name(s) for s in speeds}
     for name in speeds & set(out.states):
         out.states[name] = solution.states[name] / factor
+    for name in {tendon_force_rate_path(m) for m in model.compliant_names} & set(out.controls):
+        out.controls[name] = solution.controls[name] / factor
     for name, values in solution.derivatives.items():
         out.derivatives[name] = values / factor ** (2 if name in accelerations else 1)
     return out
@@ -100,6 +125,9 @@ def mirrored_name(model, structure: GaitStructure, name: str) -> str:
             return activation_path(structure.mirror(muscle))
         if name == control_path(muscle):
             return control_path(structure.mirror(muscle))
+        for path in (tendon_force_path, tendon_force_rate_path):
+            if name == path(muscle):
+                return path(structure.mirror(muscle))
     return name
 
 

@@ -20,14 +20,16 @@ from treadgait_ros.metrics.asymmetry import fast_side, side_measures
 from treadgait_ros.metrics.gait import GAIT_MEASURES, StrideData, gait_measures
 from treadgait_ros.metrics.gait_cycle import ANGLES, curve_rmse
 from treadgait_ros.problems.active_bounds import active_bounds
-from treadgait_ros.problems.gait_cycle import change_frame, full_stride, perturbed, reference_guess, time_scaled
+from treadgait_ros.problems.gait_cycle import (change_frame, full_stride, perturbed, reference_guess, time_scaled,
+                                              with_tendon_forces)
 from treadgait_ros.problems.gait_problem import predictive_problem, split_belt_problem, tracking_problem
 from treadgait_ros.problems.surface import ProblemKind, Surface, SurfaceKind
 from treadgait_ros.problems.gait_settings import GaitSettings
 from treadgait_ros.problems.gait_strategy import choose, converged, descend, origin, refine
 from treadgait_ros.problems.gait_structure import SIDES, GaitStructure, gait_structure
 from treadgait_ros.models.metabolics import basal_rate
-from treadgait_ros.models.naming import activation_path, control_path, speed_path, value_path
+from treadgait_ros.models.naming import (activation_path, control_path, speed_path, tendon_force_path,
+                                         tendon_force_rate_path, value_path)
 
 JOINT_ANGLES = ("hip_flexion", "knee_angle", "ankle_angle")
 # IPOPT keeps a start as it is: its bound and slack pushes at 1e-9 (defaults 1e-2)
@@ -77,7 +79,7 @@ def to_surface(guess: Solution, model, structure: GaitStructure, surface: Surfac
     against 0.0155645), where the unscaled optimum's took 129; unscaled, on a belt the stance
     foot slips at the new speed (infeasibility 4.9 at the first iterate). The multipliers
     travel with it (the scaled point is near the new optimum)."""
-    guess = half_cycle(guess)
+    guess = with_tendon_forces(half_cycle(guess), model)
     old = float(guess.meta.get("belt_velocity_mps", 0.0))
     v0 = guess.meta.get("speed_mps")
     moved = guess.interpolate(guess.time)
@@ -171,7 +173,13 @@ def metabolic_cost_of_transport(model, half: Solution, speed: float) -> float:
     q, qd = coordinate_series(model, half)
     a = stacked(half, [activation_path(m) for m in model.muscle_names])
     e = stacked(half, [control_path(m) for m in model.muscle_names])
-    rate = np.asarray(model.metabolic_rates.map(n)(e, a, q, qd)).sum(axis=0) + basal_rate(model.total_mass)
+    if model.n_compliant:
+        ft = stacked(half, [tendon_force_path(m) for m in model.compliant_names])
+        dft = stacked(half, [tendon_force_rate_path(m) for m in model.compliant_names])
+        rates = model.metabolic_rates_tendons.map(n)(e, a, ft, dft, q, qd)
+    else:
+        rates = model.metabolic_rates.map(n)(e, a, q, qd)
+    rate = np.asarray(rates).sum(axis=0) + basal_rate(model.total_mass)
     return float(np.trapezoid(rate, half.time) / (model.total_mass * speed * half.duration))
 
 
@@ -185,7 +193,8 @@ def stride_powers(model, structure: GaitStructure, stride: Solution, surface: Su
     a = stacked(stride, [activation_path(m) for m in model.muscle_names])
     u = stacked(stride, [control_path(c) for c in model.actuator_names])
     vb = np.tile(contact_belt_velocities(model, structure, surface)[:, None], (1, n))
-    tau = np.asarray(model.muscle_generalized_forces.map(n)(a, q, qd)) \
+    ft = stacked(stride, [tendon_force_path(m) for m in model.compliant_names]).reshape(model.n_compliant, n)
+    tau = np.asarray(model.tendon_generalized_forces.map(n)(a, ft, q, qd)) \
         + np.asarray(model.actuator_generalized_forces.map(n)(u))
     force_x = np.asarray(model.contact_forces.map(n)(q, qd, vb)[0])[0].reshape(n, -1)
     contact = (np.asarray(model.contact_generalized_forces.map(n)(q, qd, vb)) * qd).sum(axis=0) \

@@ -38,7 +38,9 @@ from treadgait_ros.io.sto import StoTable
 from treadgait_ros.problems.gait_settings import GaitSettings
 from treadgait_ros.problems.gait_structure import GaitStructure, gait_structure
 from treadgait_ros.problems.surface import ProblemKind, Surface, SurfaceKind, graded_gravity
-from treadgait_ros.models.naming import activation_path, control_path, coordinate_kinds, speed_path, value_path
+from treadgait_ros.models.muscle import MAX_NORM_TENDON_FORCE, MIN_NORM_TENDON_FORCE
+from treadgait_ros.models.naming import (activation_path, control_path, coordinate_kinds, speed_path,
+                                         tendon_force_path, tendon_force_rate_path, value_path)
 from treadgait_ros.models.passive_torques import passive_generalized_forces_expr
 
 
@@ -46,6 +48,9 @@ SPEED = "walking_speed"  # the NLP parameter: speed relative to the surface, m/s
 RIGHT_SPEED = "right_belt_speed"  # split belts: the right belt's speed, m/s
 GRADE = "grade"  # the surface's incline, rad, uphill positive
 GRADE_LIMIT = np.pi / 4  # rad: the grade parameter's bounds, wider than any request
+# |d(normalized tendon force)/dt| bound, 1/s: Moco's implicit_auxiliary_derivative_bounds
+TENDON_FORCE_RATE_BOUND = 1000.0
+TENDON_FORCE_RATE_SCALE = 10.0   # 1/s: a tendon loaded to max isometric force in 0.1 s
 
 
 @dataclass
@@ -170,17 +175,43 @@ def declare_gait_dynamics(model, settings: GaitSettings, ocp: OptimalControlProb
                          scale=10.0, guess=0.0)
     ocp.set_der(q, qd)
     ocp.set_der(a, model.activation_rate(e, a))
+    # compliant tendons (De Groote et al. 2016, formulation 3, as Moco): the normalized tendon
+    # force a state, its derivative a control, fiber-tendon equilibrium a path constraint
+    if model.n_compliant:
+        paths_ft = [tendon_force_path(m) for m in model.compliant_names]
+        ft = ocp.add_states(paths_ft, MIN_NORM_TENDON_FORCE, MAX_NORM_TENDON_FORCE, guess=0.1,
+                            initial=ends(paths_ft, initial), final=ends(paths_ft, final))
+        dft = ocp.add_controls([tendon_force_rate_path(m) for m in model.compliant_names],
+                               -TENDON_FORCE_RATE_BOUND, TENDON_FORCE_RATE_BOUND,
+                               scale=TENDON_FORCE_RATE_SCALE, guess=0.0)
+        ocp.set_der(ft, dft)
+        ocp.add_path_constraint(model.tendon_equilibrium(a, ft, dft, q, qd), 0.0, 0.0, "tendon equilibrium")
     kinds = coordinate_kinds(model)
     scale = ca.DM([settings.rotational_residual_scale if kinds[n] == "rotational"
                    else settings.translational_residual_scale for n in names])
     # gravity in the residual itself: adding the generalized forces of (graded - model) gravity
     # to the model's residual cost 13 % an iteration (0.162 against 0.144 s, 1.2 m/s, compiled)
-    residual = model.dynamics_residual(q, qd, ocp.der(qd), a, u, belt_velocity) if grade is None else \
-        model.dynamics_residual_in(q, qd, ocp.der(qd), a, u, belt_velocity, graded_gravity(model.gravity, grade))
+    if not model.n_compliant:
+        residual = model.dynamics_residual(q, qd, ocp.der(qd), a, u, belt_velocity) if grade is None else \
+            model.dynamics_residual_in(q, qd, ocp.der(qd), a, u, belt_velocity, graded_gravity(model.gravity, grade))
+    elif grade is None:
+        residual = model.dynamics_residual_tendons(q, qd, ocp.der(qd), a, ft, u, belt_velocity)
+    else:
+        residual = model.dynamics_residual_tendons_in(q, qd, ocp.der(qd), a, ft, u, belt_velocity,
+                                                      graded_gravity(model.gravity, grade))
     passive = passive_generalized_forces_expr(names, settings.passive_joints, settings.passive_damping, q, qd) \
         if settings.passive_torques else ca.SX.zeros(len(names))
     ocp.add_implicit_dynamics((residual + passive) / scale)
     return q, qd, a, e, u, passive
+
+
+def tendon_symbols(model, ocp: OptimalControlProblem) -> tuple:
+    """(ft, dft): the symbols of the compliant muscles' normalized tendon forces and their rates
+    declared by declare_gait_dynamics (empty without compliant muscles)."""
+    def column(paths):
+        return ca.vertcat(*[ocp.variable(p).symbol for p in paths]) if paths else ca.SX(0, 1)
+    return (column([tendon_force_path(m) for m in model.compliant_names]),
+            column([tendon_force_rate_path(m) for m in model.compliant_names]))
 
 
 def add_costs_per_distance(model, settings: GaitSettings, ocp: OptimalControlProblem, symbols: tuple,
@@ -192,7 +223,9 @@ def add_costs_per_distance(model, settings: GaitSettings, ocp: OptimalControlPro
     terms = {"effort": lambda: ca.sum1(ca.fabs(e) ** p) + ca.sum1(ca.fabs(u) ** p),
              "joint_acceleration": lambda: ca.sumsqr(ocp.der(qd)),
              "activation_rate": lambda: ca.sumsqr(model.activation_rate(e, a)),
-             "metabolic_energy": lambda: ca.sum1(model.metabolic_rates(e, a, q, qd)) / model.total_mass,
+             "metabolic_energy": lambda: ca.sum1(
+                 model.metabolic_rates_tendons(e, a, *tendon_symbols(model, ocp), q, qd) if model.n_compliant
+                 else model.metabolic_rates(e, a, q, qd)) / model.total_mass,
              "passive_torque": lambda: ca.sumsqr(passive)}
     for term, weight in settings.cost_weights.items():
         if weight:
@@ -206,6 +239,7 @@ def _stride_periodicity(model, ocp: OptimalControlProblem, s: GaitStructure) -> 
     pairs = [(value_path(model, n),) * 2 for n in names]
     pairs += [(speed_path(model, n),) * 2 for n in model.coordinate_names]
     pairs += [(activation_path(m),) * 2 for m in model.muscle_names]
+    pairs += [(tendon_force_path(m),) * 2 for m in model.compliant_names]
     pairs += [(control_path(n),) * 2 for n in model.actuator_names]
     ocp.add_periodicity(pairs, name="stride periodicity")
 
@@ -219,9 +253,16 @@ def _periodicity(model, ocp: OptimalControlProblem, s: GaitStructure) -> None:
         if name != s.forward_coordinate:
             pairs.append((value_path(model, name), value_path(model, name)))
         pairs.append((speed_path(model, name), speed_path(model, name)))
+    compliant = set(model.compliant_names)
     for left, right in s.muscle_pairs:
         pairs += [(activation_path(left), activation_path(right)),
                   (activation_path(right), activation_path(left))]
+        if (left in compliant) != (right in compliant):
+            raise InputError(f"bilateral periodicity needs both or neither of {left} and {right} "
+                             f"compliant (compliant: {sorted(compliant)})")
+        if left in compliant:
+            pairs += [(tendon_force_path(left), tendon_force_path(right)),
+                      (tendon_force_path(right), tendon_force_path(left))]
     pairs += [(control_path(n), control_path(n)) for n in model.actuator_names]
     ocp.add_periodicity(pairs, name="bilateral periodicity")
 
