@@ -3,7 +3,9 @@ on split belts.
 
 Unknowns: coordinates q and speeds qd, muscle activations a (states); muscle excitations e
 and the lumbar actuator's control (controls); accelerations der(qd) tied by the implicit
-multibody residual. Both problems impose bilateral periodicity (right at the end = left at
+multibody residual. A muscle with a compliant tendon adds its normalized tendon force (a state,
+periodic like the activations) and that force's rate (a control, 1/s), tied by fiber-tendon
+equilibrium (a path constraint; models/muscle.py). Both problems impose bilateral periodicity (right at the end = left at
 the start and vice versa; central coordinates periodic except the forward translation;
 all speeds, activations and the lumbar control).
 
@@ -145,11 +147,12 @@ def _build(model, settings: GaitSettings, surface_kind: SurfaceKind, kind: Probl
 
 def declare_gait_dynamics(model, settings: GaitSettings, ocp: OptimalControlProblem, structure: GaitStructure,
                           belt_velocity, grade, initial: dict | None = None, final: dict | None = None) -> tuple:
-    """Declare a gait problem's states (q, qd, activations), controls (excitations, actuator
-    controls) and dynamics (implicit multibody residual with gravity rotated by `grade` [rad;
-    None: level, the model's gravity],
-    passive torques when enabled) on `ocp`, each foot's contacts on `belt_velocity` [m/s along
-    ground x: a scalar, one per contact, or an expression of ocp.t]. initial / final: state
+    """Declare a gait problem's states (q, qd, activations, compliant muscles' normalized tendon
+    forces), controls (excitations, actuator controls, tendon force rates [1/s]) and dynamics
+    (implicit multibody residual with gravity rotated by `grade` [rad; None: level, the model's
+    gravity], passive torques when enabled; fiber-tendon equilibrium) on `ocp`, each foot's
+    contacts on `belt_velocity` [m/s along ground x: a scalar, one per contact, or an expression
+    of ocp.t]. initial / final: state
     name -> value at t0 / tf (default: the forward translation 0 at t0). Returns (q, qd, a, e,
     u, passive generalized forces)."""
     names = model.coordinate_names
