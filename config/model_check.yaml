@@ -22,6 +22,9 @@ model_check:
     max_rotational_acceleration: 60.0  # rad/s^2
     max_translational_acceleration: 20.0  # m/s^2
     activation_range: [0.01, 1.0]      # activations and excitations
+    # Compliant tendons only: normalized tendon force [max isometric forces] and its rate [1/s].
+    tendon_force_range: [0.02, 1.2]
+    tendon_force_rate_range: [-5.0, 5.0]
     # The vertical coordinate is shifted so that the lowest contact sphere's indentation is
     # uniform in this range [m] (negative: above the half-space), putting contacts in play.
     indentation_range: [-0.005, 0.03]

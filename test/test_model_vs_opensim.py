@@ -159,7 +159,7 @@ def test_edits_reach_every_function(repo):
 def test_model_check_cli_json(capsys):
     assert main(["model-check", "--model", str(BLOCK), "--states", "5", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert out["states"] == 5
+    assert out["states"] == 5 and out["compliant_muscles"] == []
     for name in ("generalized_forces", "muscle_tendon_length", "moment_arm", "muscle_force",
                  "contact_force"):
         assert set(out["quantities"][name]) >= {"max_abs", "max_rel"}
@@ -175,3 +175,23 @@ def test_moving_points_freeze_outside_the_coordinate_range(repo):
                       ["muscle_tendon_length"], q)
     ours = np.array(model.muscle_tendon_lengths.map(3)(q.T)).T
     assert np.allclose(ours, ref["muscle_tendon_length"], atol=1e-12)
+
+
+def test_model_check_compares_compliant_tendons_like_with_like(repo, capsys):
+    """With compliant Achilles tendons both sides get the same normalized tendon forces and
+    rates: tendon forces, metabolic rates (at those fibers) and the fiber-tendon equilibrium
+    residual agree away from the switches, and the report names the compliant muscles."""
+    edits = repo / "config" / "model_edits_compliant_achilles.yaml"
+    assert main(["model-check", "--model", str(GAIT_MODEL), "--edits", str(edits), "--states", "30",
+                 "--seed", "4", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["compliant_muscles"] == ["gastroc_r", "soleus_r", "gastroc_l", "soleus_l"]
+    report = out["quantities"]
+    assert report["tendon_equilibrium_residual"]["count"] == 30 * 4
+    assert report["tendon_equilibrium_residual_far_from_switch"]["max_abs"] < 1e-7
+    assert report["tendon_equilibrium_residual"]["max_abs"] < 0.01
+    assert report["muscle_force_far_from_switch"]["max_rel"] < 1e-6
+    assert report["muscle_force"]["max_rel"] < 0.01
+    err = report["metabolic_rate_far_from_switch_and_corner"]
+    assert err["max_rel"] < 1e-6 and err["max_abs"] < 1e-4
+    assert report["activation_rate"]["max_rel"] < 1e-9

@@ -3,9 +3,10 @@
     treadgait model-check --model FILE [--states N] [--seed S] [--json]
                           [--edits YAML] [--scale-muscle NAME=FACTOR ...] [--mass-scale F]
 
-Prints, per quantity, the largest absolute and relative error (definitions in
-treadgait_ros/oracle/compare.py); with --json one object on stdout:
-{"states": N, "quantities": {"<name>": {"max_abs": float, "max_rel": float, "count": int}}}.
+Prints the muscles with compliant tendons and, per quantity, the largest absolute and relative
+error (definitions in treadgait_ros/oracle/compare.py); with --json one object on stdout:
+{"states": N, "compliant_muscles": [names],
+ "quantities": {"<name>": {"max_abs": float, "max_rel": float, "count": int}}}.
 Sampling settings: config/model_check.yaml.
 """
 from __future__ import annotations
@@ -47,7 +48,8 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps(report))
         return 0
     print(f"model {model.name}: {n} random states (seed {seed}) against OpenSim")
-    print(f"{'quantity':42s} {'max_abs':>12s} {'max_rel':>12s} {'count':>7s}")
+    print(f"compliant tendons: {', '.join(report['compliant_muscles']) or 'none'}")
+    print(f"{'quantity':44s} {'max_abs':>12s} {'max_rel':>12s} {'count':>7s}")
     for name, err in report["quantities"].items():
-        print(f"{name:42s} {err['max_abs']:12.3e} {err['max_rel']:12.3e} {err['count']:7d}")
+        print(f"{name:44s} {err['max_abs']:12.3e} {err['max_rel']:12.3e} {err['count']:7d}")
     return 0

@@ -9,6 +9,11 @@ with a belt moving at v_b to OpenSim's fixed-ground force at sphere velocities s
 -v_b along x (Galilean invariance). `metabolic_rate` is also reported away from both the
 switches and the kinks of OpenSim's piecewise-linear maintenance-heat curve (nearer than
 CORNER_WIDTH in normalized fiber length), where ours has smooth corners.
+Compliant tendons: both sides get the same random normalized tendon forces ft and rates dft
+[1/s] (settings' tendon_force_range, tendon_force_rate_range), so muscle_force is the tendon
+force max_isometric_force x ft [N], metabolic_rate uses the fibers at that force, and
+tendon_equilibrium_residual [max isometric forces] compares the fiber-tendon equilibrium, one
+column a compliant muscle (`compliant_muscles` in the report).
 """
 from __future__ import annotations
 
@@ -29,6 +34,7 @@ QUANTITIES = ("generalized_forces", "muscle_tendon_length", "muscle_tendon_veloc
               "contact_torque", "com_position", "com_velocity")
 MUSCLE_QUANTITIES = ("muscle_tendon_length", "muscle_tendon_velocity", "moment_arm",
                      "muscle_force", "metabolic_rate")
+TENDON_QUANTITIES = ("tendon_equilibrium_residual",)   # compliant muscles only
 REL_FLOOR = 1e-3
 METABOLIC_CORNERS = (0.5, 1.0, 1.5)   # normalized fiber lengths of the maintenance heat's kinks
 CORNER_WIDTH = 0.03
@@ -56,7 +62,8 @@ def _translation_axis(model: Model, q: np.ndarray, axis: int) -> int | None:
 
 
 def sample_states(model: Model, n: int, seed: int, settings: dict) -> dict[str, np.ndarray]:
-    """n random states: q, qd, qdd (n, nq), a, e (n, n_muscles), belt_velocity (n,)."""
+    """n random states: q, qd, qdd (n, nq), a, e, normalized tendon forces ft and their rates
+    dft [1/s] (n, n_muscles; used for the compliant muscles only), belt_velocity (n,)."""
     if n < 1:
         raise InputError(f"number of states must be at least 1, got {n}")
     rng = np.random.default_rng(seed)
@@ -81,19 +88,30 @@ def sample_states(model: Model, n: int, seed: int, settings: dict) -> dict[str, 
             heights = np.array(model.contact_sphere_centres(q[i]))[1] - radii
             target = rng.uniform(*settings["indentation_range"])
             q[i, vertical] -= heights.min() + target
-    return {"q": q, "qd": qd, "qdd": qdd, "a": a, "e": e, "belt_velocity": vb}
+    # drawn last, so that the other samples do not depend on them
+    ft = rng.uniform(*settings["tendon_force_range"], (n, model.n_muscles))
+    dft = rng.uniform(*settings["tendon_force_rate_range"], (n, model.n_muscles))
+    return {"q": q, "qd": qd, "qdd": qdd, "a": a, "e": e, "ft": ft, "dft": dft, "belt_velocity": vb}
 
 
 def evaluate(model: Model, s: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-    """Our values of QUANTITIES (worker layout) and the moving-belt contact force."""
+    """Our values of QUANTITIES (worker layout), the moving-belt contact force, the compliant
+    muscles' tendon_equilibrium_residual (n, n_compliant) and every muscle's normalized fiber
+    length (n, n_muscles; at ft for the compliant ones)."""
     n = len(s["q"])
     q, qd, qdd, a, e, vb = (s[k].T for k in ("q", "qd", "qdd", "a", "e", "belt_velocity"))
+    cols = list(model.compliant)
+    ft, dft = (s[k][:, cols].T if k in s else np.zeros((model.n_compliant, n)) for k in ("ft", "dft"))
+    lm_norm = np.array(model.normalized_fiber_lengths.map(n)(q)).T
+    lm_norm[:, cols] = np.array(model.compliant_fibers.map(n)(ft, dft, q, qd)[0]).T
     out = {"generalized_forces": np.array(model.generalized_forces.map(n)(q, qd, qdd)).T,
            "muscle_tendon_length": np.array(model.muscle_tendon_lengths.map(n)(q)).T,
            "muscle_tendon_velocity": np.array(model.muscle_tendon_velocities.map(n)(q, qd)).T,
-           "muscle_force": np.array(model.muscle_forces.map(n)(a, q, qd)).T,
+           "muscle_force": np.array(model.tendon_forces.map(n)(a, ft, q, qd)).T,
            "activation_rate": np.array(model.activation_rate.map(n)(e, a)).T,
-           "metabolic_rate": np.array(model.metabolic_rates.map(n)(e, a, q, qd)).T,
+           "metabolic_rate": np.array(model.metabolic_rates_tendons.map(n)(e, a, ft, dft, q, qd)).T,
+           "tendon_equilibrium_residual": np.array(model.tendon_equilibrium.map(n)(a, ft, dft, q, qd)).T,
+           "normalized_fiber_length": lm_norm,
            "com_position": np.array(model.com_position.map(n)(q)).T,
            "com_velocity": np.array(model.com_velocity.map(n)(q, qd)).T}
     out["moment_arm"] = np.stack([np.array(model.moment_arms(s["q"][k])) for k in range(n)]) \
@@ -133,7 +151,8 @@ def near_switch_mask(model: Model, q: np.ndarray) -> np.ndarray:
 
 def compare(model: Model, model_path: str | Path, n: int, seed: int,
             settings: dict | None = None) -> dict:
-    """{"states": n, "quantities": {name: {"max_abs", "max_rel", "count"}}} against OpenSim."""
+    """{"states": n, "compliant_muscles": [names], "quantities": {name: {"max_abs", "max_rel",
+    "count"}}} against OpenSim."""
     settings = settings or load_settings()
     s = sample_states(model, n, seed, settings)
     ours = evaluate(model, s)
@@ -142,10 +161,14 @@ def compare(model: Model, model_path: str | Path, n: int, seed: int,
     if x_axis is not None:
         shifted = s["qd"].copy()
         shifted[:, x_axis] -= s["belt_velocity"]
+    quantities = QUANTITIES + (("tendon_equilibrium",) if model.n_compliant else ())
     ref = run_opensim(model_path, model.coordinate_names, model.muscle_names,
-                      model.contact_names, QUANTITIES, s["q"], s["qd"], s["qdd"], s["a"],
-                      s["e"], contact_qd=shifted, edits=model.edits.as_dict())
-    report = {name: _errors(ours[name], ref[name]) for name in QUANTITIES}
+                      model.contact_names, quantities, s["q"], s["qd"], s["qdd"], s["a"],
+                      s["e"], contact_qd=shifted, edits=model.edits.as_dict(), ft=s["ft"], dft=s["dft"])
+    cols = list(model.compliant)
+    for name in TENDON_QUANTITIES:
+        ref[name] = ref[name][:, cols] if model.n_compliant else np.zeros((n, 0))
+    report = {name: _errors(ours[name], ref[name]) for name in QUANTITIES + TENDON_QUANTITIES}
     report["total_mass"] = _errors(np.array([model.total_mass]), np.array([ref["total_mass"]]))
     if shifted is not None:
         report["contact_force_moving_belt"] = _errors(ours["contact_force_moving_belt"],
@@ -155,10 +178,13 @@ def compare(model: Model, model_path: str | Path, n: int, seed: int,
         mask = near if name != "moment_arm" else np.repeat(near[:, :, None], model.nq, axis=2)
         report[f"{name}_near_switch"] = _errors(ours[name], ref[name], mask)
         report[f"{name}_far_from_switch"] = _errors(ours[name], ref[name], ~mask)
+    for name in TENDON_QUANTITIES:
+        report[f"{name}_near_switch"] = _errors(ours[name], ref[name], near[:, cols])
+        report[f"{name}_far_from_switch"] = _errors(ours[name], ref[name], ~near[:, cols])
     # our maintenance heat's fiber-length dependence has smooth corners where OpenSim's is
     # piecewise linear
-    lm_norm = np.array(model.normalized_fiber_lengths.map(n)(s["q"].T)).T
+    lm_norm = ours["normalized_fiber_length"]
     corner = np.min(np.abs(lm_norm[..., None] - np.array(METABOLIC_CORNERS)), axis=-1) < CORNER_WIDTH
     report["metabolic_rate_far_from_switch_and_corner"] = _errors(
         ours["metabolic_rate"], ref["metabolic_rate"], ~near & ~corner)
-    return {"states": n, "quantities": report}
+    return {"states": n, "compliant_muscles": list(model.compliant_names), "quantities": report}

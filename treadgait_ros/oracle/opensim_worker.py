@@ -17,9 +17,10 @@ x 4), contact_force and contact_torque on the sphere's body (N, contacts, 3; tor
 body origin, ground frame), com_position, com_velocity, total_mass,
 inverse_dynamics_seconds (mean wall time of one InverseDynamicsSolver.solve).
 Compliant tendons (edits' compliant_tendons, or ignore_tendon_compliance false in the file) are
-solved in Moco's implicit mode; quantity `tendon_equilibrium`, with arrays ft and dft (N x
-muscles: normalized tendon force and its derivative, 1/s), gives per compliant muscle (NaN for
-rigid ones) tendon_equilibrium_residual (getEquilibriumResidual), tendon_force [N],
+solved in Moco's implicit mode, at arrays ft and dft (N x muscles: normalized tendon force and
+its derivative, 1/s; read for the compliant muscles only) in every quantity (muscle_force is
+then max isometric force x ft); quantity `tendon_equilibrium` gives per compliant muscle (NaN
+for rigid ones) tendon_equilibrium_residual (getEquilibriumResidual), tendon_force [N],
 tendon_length [m], normalized_fiber_length and normalized_fiber_velocity.
 """
 import json
@@ -96,6 +97,22 @@ def _set_state(model, state, coords, q, qd):
         c.setSpeedValue(state, float(speed))
 
 
+def _compliant(muscles):
+    """(index, DeGrooteFregly2016Muscle) of each muscle with a compliant tendon."""
+    dgf = [(j, osim.DeGrooteFregly2016Muscle.safeDownCast(m)) for j, m in enumerate(muscles)]
+    return [(j, m) for j, m in dgf if m is not None and not m.get_ignore_tendon_compliance()]
+
+
+def _set_muscle_states(state, muscles, compliant, arrays, k):
+    """State k's activations, and the compliant muscles' normalized tendon forces and their
+    derivatives (implicit mode's discrete variable)."""
+    for j, m in enumerate(muscles):
+        m.setActivation(state, float(arrays["a"][k, j]))
+    for j, m in compliant:
+        m.setNormalizedTendonForce(state, float(arrays["ft"][k, j]))
+        m.setDiscreteVariableValue(state, m.getImplicitDynamicsDerivativeName(), float(arrays["dft"][k, j]))
+
+
 def run(settings, arrays):
     """Answer one request: the OpenSim quantities asked for in settings, on the given arrays."""
     osim.Logger.setLevelString("error")
@@ -121,6 +138,7 @@ def run(settings, arrays):
     coords = [cset.get(name) for name in settings["coordinate_names"]]
     by_name = _muscles(model)
     muscles = [by_name[name] for name in settings["muscle_names"]]
+    compliant = _compliant(muscles)
     contacts = _contacts(model, settings["contact_names"])
     q, qd, qdd = arrays["q"], arrays["qd"], arrays["qdd"]
     n, nq, nm, nc = len(q), len(coords), len(muscles), len(contacts)
@@ -168,8 +186,7 @@ def run(settings, arrays):
                "com_velocity": np.zeros((n, 3))}
         for k in range(n):
             _set_state(model, state, coords, q[k], qd[k])
-            for j, m in enumerate(muscles):
-                m.setActivation(state, float(arrays["a"][k, j]))
+            _set_muscle_states(state, muscles, compliant, arrays, k)
             model.realizeVelocity(state)
             if needs_controls:
                 controls = model.updControls(state)
@@ -212,19 +229,11 @@ def run(settings, arrays):
         keys = ("tendon_equilibrium_residual", "tendon_force", "tendon_length", "normalized_fiber_length",
                 "normalized_fiber_velocity")
         res = {key: np.full((n, nm), np.nan) for key in keys}
-        dgf = [osim.DeGrooteFregly2016Muscle.safeDownCast(m) for m in muscles]
-        compliant = [j for j, m in enumerate(dgf) if m is not None and not m.get_ignore_tendon_compliance()]
         for k in range(n):
             _set_state(model, state, coords, q[k], qd[k])
-            for j, m in enumerate(muscles):
-                m.setActivation(state, float(arrays["a"][k, j]))
-            for j in compliant:
-                dgf[j].setNormalizedTendonForce(state, float(arrays["ft"][k, j]))
-                dgf[j].setDiscreteVariableValue(state, dgf[j].getImplicitDynamicsDerivativeName(),
-                                                float(arrays["dft"][k, j]))
+            _set_muscle_states(state, muscles, compliant, arrays, k)
             model.realizeDynamics(state)
-            for j in compliant:
-                m = dgf[j]
+            for j, m in compliant:
                 res["tendon_equilibrium_residual"][k, j] = m.getEquilibriumResidual(state)
                 res["tendon_force"][k, j] = m.getTendonForce(state)
                 res["tendon_length"][k, j] = m.getTendonLength(state)
