@@ -19,7 +19,7 @@ import pytest
 from treadgait_ros.cli.main import main
 from treadgait_ros.sweeps.case_store import CASES, predict_args
 from treadgait_ros.sweeps.chains import parents, subtree_sizes
-from treadgait_ros.sweeps.results_table import read_table
+from treadgait_ros.sweeps.results_table import read_table, table_row, write_table
 from treadgait_ros.sweeps.sweep_config import plan_sweep
 
 GRID = """
@@ -269,6 +269,10 @@ def test_a_case_whose_worker_dies_twice_fails_and_its_warm_neighbour_starts_cold
      "heel_r"),
     (("settings: {intervals: 8}", "settings: {intervals: 8}\n    edits: {shoe: {contact_stifness_scale: {contactHeel_r: 0.5}}}"),
      "contact_stifness_scale"),
+    (("settings: {intervals: 8}", "settings: {intervals: 8}\n    edits: {achilles: {compliant_tendons: [achilles_r]}}"),
+     "achilles_r"),
+    (("settings: {intervals: 8}", "settings: {intervals: 8}\n    edits: {achilles: {compliant_tendons: all}}"),
+     "compliant_tendons must be a list"),
 ])
 def test_bad_grids_are_refused_before_any_solve(tmp_path, capsys, change, named):
     out = tmp_path / "out"
@@ -298,3 +302,23 @@ def test_named_edits_carry_contact_edits_into_their_cases():
     edits = {c.edit.name: c.edit.edits for c in plan.cases}
     assert edits["shoe"].contact_stiffness_scale == {"contactHeel_r": 0.5, "contactHeel_l": 0.5}
     assert edits["weak"].contact_stiffness_scale == {} and edits["weak"].muscle_force_scale == {"soleus_r": 0.5}
+
+
+def test_named_edits_make_tendons_compliant_and_the_table_lists_them(tmp_path):
+    """compliant_tendons takes muscles, groups or [all]; each case's edits name every compliant
+    muscle, and the table's compliant_tendons column lists them ("none" for rigid tendons)."""
+    achilles = ["gastroc_l", "gastroc_r", "soleus_l", "soleus_r"]
+    plan = plan_sweep({"belt_speeds": [1.2], "settings": {"intervals": 8},
+                       "muscle_groups": {"plantarflexors": ["soleus_r", "gastroc_r", "soleus_l", "gastroc_l"]},
+                       "edits": {"rigid": {}, "achilles": {"compliant_tendons": ["plantarflexors"]},
+                                 "all": {"compliant_tendons": ["all"]}}})
+    edits = {c.edit.name: c.edit.edits for c in plan.cases}
+    assert edits["rigid"].compliant_tendons == ()
+    assert list(edits["achilles"].compliant_tendons) == achilles
+    assert len(edits["all"].compliant_tendons) == 18 and "all" not in edits["all"].compliant_tendons
+    records = [{"case": name, "edit": name, "edits": e.as_dict(), "surface": "treadmill", "speed_mps": 1.2,
+                "status": "finished", "attempts": [], "measures": None} for name, e in edits.items()]
+    write_table(tmp_path, records)
+    column = {row["edit"]: row["compliant_tendons"] for row in read_table(tmp_path / "results.parquet")}
+    assert column["rigid"] == "none" and column["achilles"] == ", ".join(achilles)
+    assert table_row(records[2])["compliant_tendons"].count(", ") == 17

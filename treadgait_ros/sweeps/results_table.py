@@ -1,10 +1,11 @@
 """The table of every completed case's measures: OUT/results.parquet and OUT/results.csv.
 
 One row a case (finished or failed), in grid order (edit, surface, speed), rewritten whole and
-atomically each time a case completes. Columns: the case (key, edit name, its mass scale and
-muscle factors as JSON, surface, speed m/s), how it went (status, converged, attempts, reasons,
-the guess it started from: a case key or empty for cold), and predict's scalar measures (units
-in their names: _s, _m, _bw, _deg, _mps).
+atomically each time a case completes. Columns: the case (key, edit name, its mass scale,
+muscle and contact factors as JSON, its compliant-tendon muscles or "none", surface, speed
+m/s), how it went (status, converged, attempts, reasons, the guess it started from: a case key
+or empty for cold), and predict's scalar measures (units in their names: _s, _m, _bw, _deg,
+_mps).
 """
 from __future__ import annotations
 
@@ -35,6 +36,7 @@ def table_row(record: dict) -> dict:
     measures = record.get("measures") or {}
     row = {"case": record["case"], "edit": record["edit"], "mass_scale": record["edits"]["mass_scale"],
            **{what: json.dumps(record["edits"].get(what, {}), sort_keys=True) for what in SCALE_MAPS},
+           "compliant_tendons": ", ".join(record["edits"].get("compliant_tendons") or []) or "none",
            "surface": record["surface"], "speed_mps": record["speed_mps"], "case_status": record["status"],
            "converged": bool(measures.get("converged", False)), "attempts": len(record["attempts"]),
            "reasons": "; ".join(a["outcome"] for a in record["attempts"] if a["outcome"] != "converged"),
@@ -55,7 +57,7 @@ def _schema() -> pa.Schema:
 
 def table_row_names() -> list[str]:
     """The table's column names, in order."""
-    return ["case", "edit", "mass_scale", *SCALE_MAPS, "surface", "speed_mps", "case_status",
+    return ["case", "edit", "mass_scale", *SCALE_MAPS, "compliant_tendons", "surface", "speed_mps", "case_status",
             "converged", "attempts", "reasons", "guess", "wall_s"] + \
         [name if name != "status" else "solver_status" for name in MEASURES]
 

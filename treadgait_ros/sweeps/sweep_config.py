@@ -8,6 +8,7 @@
         strength: {plantarflexors: [1.0, 0.7]}   # a grid axis per muscle or group: max force x factor
         mass_scale: [1.0, 1.1]            # a grid axis: every body's mass and inertia x factor
         edits: {}                         # named edits (model-edits format), crossed with the axes
+                                          # e.g. {achilles: {compliant_tendons: [plantarflexors]}}
         settings: {intervals: 50}         # overrides of config/gait.yaml's parameters
         starts: 1                         # the first N starts of the strategy, cold and warm
 
@@ -42,8 +43,9 @@ UNEDITED = "unedited"
 @dataclass(frozen=True, eq=False)
 class SweepEdit:
     """One model edit of the grid: a readable name and its ModelEdits (muscle names expanded,
-    factors of 1 left out, so an edit of nothing is the unedited model). Each is one object
-    of the plan (compared by identity)."""
+    factors of 1 left out, so an edit of nothing is the unedited model; compliant_tendons every
+    muscle whose tendon is compliant in the edited model, `all` and groups expanded). Each is
+    one object of the plan (compared by identity)."""
 
     name: str
     edits: ModelEdits
@@ -113,11 +115,17 @@ def _expand(scales: dict, groups: dict, where: str) -> dict:
 def _named_edit(name: str, spec: dict, groups: dict) -> ModelEdits:
     """One named edit of a sweep (the model-edits format, muscle groups allowed); InputError
     naming a key that format does not have."""
-    unknown = sorted(set(spec) - {"mass_scale", *SCALE_MAPS})
+    unknown = sorted(set(spec) - {"mass_scale", "compliant_tendons", *SCALE_MAPS})
     if unknown:
-        raise InputError(f"sweep edits.{name}: unknown key(s) {unknown} (known: mass_scale, {', '.join(SCALE_MAPS)})")
+        raise InputError(f"sweep edits.{name}: unknown key(s) {unknown} "
+                         f"(known: mass_scale, compliant_tendons, {', '.join(SCALE_MAPS)})")
+    tendons = spec.get("compliant_tendons") or []
+    if not isinstance(tendons, (list, tuple)):
+        raise InputError(f"sweep edits.{name}.compliant_tendons must be a list of muscles or groups "
+                         f"(or [all]), got {tendons!r}")
+    tendons = [muscle for n in tendons for muscle in (groups.get(n, [n]) if isinstance(n, str) else [n])]
     return ModelEdits(_expand(_mapping(spec, "muscle_force_scale"), groups, name), spec.get("mass_scale", 1.0),
-                      **{what: _mapping(spec, what) for what in SCALE_MAPS[1:]})
+                      compliant_tendons=tuple(tendons), **{what: _mapping(spec, what) for what in SCALE_MAPS[1:]})
 
 
 def _edits(params: dict, model: ModelSpec) -> tuple[SweepEdit, ...]:
@@ -140,15 +148,17 @@ def _edits(params: dict, model: ModelSpec) -> tuple[SweepEdit, ...]:
         for _, part in combo:
             edits = edits.merged(part)
         edits = replace(edits, muscle_force_scale={m: f for m, f in edits.muscle_force_scale.items() if f != 1.0})
-        unknown = [m for m in edits.muscle_force_scale if m not in muscles]
+        unknown = [m for m in dict.fromkeys([*edits.muscle_force_scale, *edits.compliant_tendons])
+                   if m not in muscles and m != "all"]
         if unknown:
             raise InputError(f"sweep edits: unknown muscle(s) {unknown} (muscles: {', '.join(muscles)}; "
                              f"groups: {', '.join(groups) or 'none'})")
         name = ", ".join(label for label, _ in combo if label) or UNEDITED
         try:
-            edits.apply(model)
+            edited = edits.apply(model)
         except InputError as err:
             raise InputError(f"sweep edits {name!r}: {err}") from None
+        edits = replace(edits, compliant_tendons=tuple(m.name for m in edited.muscles if not m.ignore_tendon_compliance))
         if edits in seen.values():
             other = next(k for k, v in seen.items() if v == edits)
             raise InputError(f"sweep edits {other!r} and {name!r} are the same edit")
