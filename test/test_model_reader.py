@@ -189,7 +189,6 @@ def test_unsupported_path_elements(tmp_path, repo):
         read_osim(_variant(tmp_path, "Constant>", "PiecewiseLinearFunction>", arm))
 
 
-
 def test_compliant_tendons_are_read(tmp_path, repo):
     """ignore_tendon_compliance false makes a muscle compliant, with its file's tendon strain at
     one normalized force (0.049, OpenSim's default, when absent)."""

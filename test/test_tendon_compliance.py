@@ -7,15 +7,19 @@ import casadi as ca
 import numpy as np
 import pytest
 
+from treadgait_ros.collocation import Solution
 from treadgait_ros.errors import InputError
 from treadgait_ros.models import GAIT_MODEL, ModelEdits, load_model
 from treadgait_ros.models import muscle as mus
+from treadgait_ros.models.naming import activation_path, speed_path, tendon_force_path, value_path
 from treadgait_ros.models.model import Model
 from treadgait_ros.models.osim_reader import read_osim
 from treadgait_ros.oracle.compare import load_settings, near_switch_mask, sample_states
 from treadgait_ros.oracle.runner import OracleError, opensim_python, run_opensim
 from treadgait_ros.problems.gait_problem import predictive_problem
 from treadgait_ros.problems.gait_settings import load_gait_settings
+from treadgait_ros.problems.gait_structure import gait_structure
+from treadgait_ros.problems.gait_transition import end_state
 
 ACHILLES = ("soleus_r", "soleus_l", "gastroc_r", "gastroc_l")
 
@@ -69,6 +73,9 @@ def test_edits_select_compliant_tendons(tmp_path, achilles):
     assert edits.compliant_tendons == ("soleus_l", "soleus_r")
     assert edits.identity()["compliant_tendons"] == ["soleus_l", "soleus_r"]
     assert "compliant_tendons" not in ModelEdits().identity()   # keys of unedited models unchanged
+    path.write_text("model_edits:\n  ros__parameters:\n    compliant_tendons: all\n")
+    with pytest.raises(InputError, match="must list muscle names"):   # not the letters of "all"
+        ModelEdits.from_yaml(path)
     # a half cycle mirrors left onto right: one side compliant alone is refused
     one_side = load_model(GAIT_MODEL, ModelEdits(compliant_tendons=("soleus_r",)))
     with pytest.raises(InputError, match="both or neither"):
@@ -170,6 +177,20 @@ def test_equilibrium_matches_opensim(achilles):
     # near the switches only the smoothed path lengths differ (as for the rigid muscle forces)
     assert np.abs(ours["tendon_equilibrium_residual"] - ref["tendon_equilibrium_residual"]).max() < 0.01
     assert np.abs(ours["tendon_length"] - ref["tendon_length"]).max() < 1e-12
+
+
+def test_transition_ends_hold_the_tendon_forces(achilles):
+    """A transition starts and ends at its gaits' normalized tendon forces too (mirrored when the
+    last step is), not at free ones."""
+    structure = gait_structure(achilles)
+    names = [value_path(achilles, c) for c in achilles.coordinate_names] + \
+        [speed_path(achilles, c) for c in achilles.coordinate_names] + \
+        [activation_path(m) for m in achilles.muscle_names] + [tendon_force_path(m) for m in achilles.compliant_names]
+    gait = Solution(time=np.array([0.0, 0.5]), states={n: np.full(2, float(k)) for k, n in enumerate(names)})
+    start, mirrored = end_state(achilles, structure, gait, False), end_state(achilles, structure, gait, True)
+    for name in achilles.compliant_names:
+        assert start[tendon_force_path(name)] == gait.states[tendon_force_path(name)][0]
+        assert mirrored[tendon_force_path(name)] == gait.states[tendon_force_path(structure.mirror(name))][0]
 
 
 def test_reader_keeps_rigid_default():

@@ -79,7 +79,7 @@ class ModelEdits:
             raise InputError(f"{path}: unknown model edit(s) {sorted(unknown)} "
                              f"(known: mass_scale, compliant_tendons, {', '.join(SCALE_MAPS)})")
         return cls(mass_scale=params.get("mass_scale", 1.0),
-                   compliant_tendons=tuple(params.get("compliant_tendons") or ()),
+                   compliant_tendons=params.get("compliant_tendons") or (),
                    **{what: params.get(what) or {} for what in SCALE_MAPS})
 
     @classmethod

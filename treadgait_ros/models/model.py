@@ -159,7 +159,7 @@ class Model:
             m = spec.muscles[i]
             forces_c[i] = m.max_isometric_force * ft[j]
             equilibrium.append(muscle.tendon_equilibrium_residual(m, a[i], lengths[i], speeds[i], ft[j], dft[j]))
-            lm, _, vm, lt, _ = muscle.compliant_fiber_kinematics(m, lengths[i], speeds[i], ft[j], dft[j])
+            lm, _, vm, lt = muscle.compliant_fiber_kinematics(m, lengths[i], speeds[i], ft[j], dft[j])
             lm_c.append(lm)
             vm_c.append(vm)
             lt_c.append(lt)

@@ -51,12 +51,13 @@ def force_velocity(vm_norm):
     return D1 * ca.log(t + ca.sqrt(t ** 2 + 1.0)) + D4
 
 
-def fiber_kinematics(m: MuscleSpec, mt_length, mt_speed):
+def fiber_kinematics(m: MuscleSpec, mt_length, mt_speed, tendon_length=None):
     """(normalized fiber length, cos of the pennation angle, fiber lengthening speed [m/s],
-    normalized fiber speed [max contraction velocities]) of a rigid-tendon muscle at
-    muscle-tendon length [m] and lengthening speed [m/s]."""
+    normalized fiber speed [max contraction velocities]) at muscle-tendon length [m] and
+    lengthening speed [m/s] (less the tendon's), the tendon tendon_length [m] long (default:
+    rigid, its slack length)."""
     width = m.optimal_fiber_length * np.sin(m.pennation_angle_at_optimal)
-    along = mt_length - m.tendon_slack_length
+    along = mt_length - (m.tendon_slack_length if tendon_length is None else tendon_length)
     lm = ca.sqrt(along ** 2 + width ** 2)
     cos_alpha = along / lm
     lm_norm = lm / m.optimal_fiber_length
@@ -120,9 +121,9 @@ def tendon_length_at_force(ft_norm, strain_at_one: float):
 
 def compliant_fiber_kinematics(m: MuscleSpec, mt_length, mt_speed, ft_norm, dft_norm):
     """(normalized fiber length, cos of the pennation angle, normalized fiber speed [max
-    contraction velocities], tendon length [m], tendon lengthening speed [m/s]) of a
-    compliant-tendon muscle at muscle-tendon length [m] and lengthening speed [m/s], with
-    normalized tendon force ft_norm and its time derivative dft_norm [1/s]:
+    contraction velocities], tendon length [m]) of a compliant-tendon muscle at muscle-tendon
+    length [m] and lengthening speed [m/s], with normalized tendon force ft_norm and its time
+    derivative dft_norm [1/s]:
       lT = lTs fT^-1(ft), vT = lTs dft / fT'(lT / lTs)  (differentiating fT(lT / lTs) in time),
       fiber along the tendon lMT - lT, its speed vMT - vT, projected on the fiber by cos(alpha)."""
     strain = m.tendon_strain_at_one_norm_force
@@ -131,18 +132,13 @@ def compliant_fiber_kinematics(m: MuscleSpec, mt_length, mt_speed, ft_norm, dft_
     # fT'(lTn) = c1 kT exp(kT (lTn - c2)) = kT (fT + c3)
     vt_norm = dft_norm / (k * (ft_norm + TENDON_C3))
     lt, vt = m.tendon_slack_length * lt_norm, m.tendon_slack_length * vt_norm
-    width = m.optimal_fiber_length * np.sin(m.pennation_angle_at_optimal)
-    along = mt_length - lt
-    lm = ca.sqrt(along ** 2 + width ** 2)
-    cos_alpha = along / lm
-    vm = (mt_speed - vt) * cos_alpha
-    vm_norm = vm / (m.max_contraction_velocity * m.optimal_fiber_length)
-    return lm / m.optimal_fiber_length, cos_alpha, vm_norm, lt, vt
+    lm_norm, cos_alpha, _, vm_norm = fiber_kinematics(m, mt_length, mt_speed - vt, lt)
+    return lm_norm, cos_alpha, vm_norm, lt
 
 
 def tendon_equilibrium_residual(m: MuscleSpec, activation, mt_length, mt_speed, ft_norm, dft_norm):
     """Fiber-tendon equilibrium residual, in max isometric forces: normalized tendon force minus
     the fiber force along the tendon (opensim-core's calcEquilibriumResidual); 0 on the path."""
-    lm_norm, cos_alpha, vm_norm, _, _ = compliant_fiber_kinematics(m, mt_length, mt_speed, ft_norm, dft_norm)
+    lm_norm, cos_alpha, vm_norm, _ = compliant_fiber_kinematics(m, mt_length, mt_speed, ft_norm, dft_norm)
     active, passive = normalized_fiber_forces(m, activation, lm_norm, vm_norm)
     return ft_norm - (active + passive + m.fiber_damping * vm_norm) * cos_alpha

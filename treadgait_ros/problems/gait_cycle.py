@@ -11,6 +11,7 @@ from treadgait_ros.collocation import Solution
 from treadgait_ros.collocation.solution import der_name
 from treadgait_ros.io.sto import StoTable
 from treadgait_ros.problems.gait_structure import GaitStructure
+from treadgait_ros.models.muscle import MAX_NORM_TENDON_FORCE
 from treadgait_ros.models.naming import (activation_path, control_path, coordinate_kinds, speed_path,
                                          tendon_force_path, tendon_force_rate_path, value_path)
 
@@ -52,7 +53,7 @@ def with_tendon_forces(solution: Solution, model) -> Solution:
     q = np.array([solution[value_path(model, c)] for c in model.coordinate_names])
     qd = np.array([solution[speed_path(model, c)] for c in model.coordinate_names])
     a = np.array([solution[activation_path(m)] for m in model.muscle_names])
-    ft = np.clip(np.asarray(model.rigid_normalized_tendon_forces.map(n)(a, q, qd)), 1e-3, 5.0)
+    ft = np.clip(np.asarray(model.rigid_normalized_tendon_forces.map(n)(a, q, qd)), 1e-3, MAX_NORM_TENDON_FORCE)
     for j, (i, name) in enumerate(zip(model.compliant, model.compliant_names)):
         if i in missing:
             out.states[tendon_force_path(name)] = ft[j]

@@ -30,7 +30,7 @@ import numpy as np
 
 from treadgait_ros.collocation import Method, NlpSolver, OptimalControlProblem, Solution, SolverOptions, Transcription
 from treadgait_ros.errors import InputError
-from treadgait_ros.models.naming import activation_path, speed_path, value_path
+from treadgait_ros.models.naming import activation_path, speed_path, tendon_force_path, value_path
 from treadgait_ros.problems.gait_cycle import chain_steps, mirrored_name, reference_guess
 from treadgait_ros.problems.gait_problem import GRADE, GRADE_LIMIT, add_costs_per_distance, declare_gait_dynamics
 from treadgait_ros.problems.gait_settings import GaitSettings
@@ -97,9 +97,11 @@ def step_duration(steps: int, start_step_s: float, end_step_s: float) -> float:
 
 
 def end_state(model, structure: GaitStructure, gait: Solution, mirrored: bool) -> dict:
-    """The state values (name -> number) of a half cycle's first sample, or of its mirror."""
+    """The state values (name -> number) of a half cycle's first sample, or of its mirror:
+    coordinates, speeds, activations and compliant muscles' normalized tendon forces."""
     names = [value_path(model, c) for c in model.coordinate_names] + \
-        [speed_path(model, c) for c in model.coordinate_names] + [activation_path(m) for m in model.muscle_names]
+        [speed_path(model, c) for c in model.coordinate_names] + [activation_path(m) for m in model.muscle_names] + \
+        [tendon_force_path(m) for m in model.compliant_names]
     out = {}
     for name in names:
         source = mirrored_name(model, structure, name) if mirrored else name
