@@ -273,6 +273,8 @@ def test_a_case_whose_worker_dies_twice_fails_and_its_warm_neighbour_starts_cold
      "achilles_r"),
     (("settings: {intervals: 8}", "settings: {intervals: 8}\n    edits: {achilles: {compliant_tendons: all}}"),
      "compliant_tendons must be a list"),
+    (("settings: {intervals: 8}", "settings: {intervals: 8}\n    edits: {one_side: {compliant_tendons: [soleus_r]}}"),
+     "both or neither of soleus_l and soleus_r"),
 ])
 def test_bad_grids_are_refused_before_any_solve(tmp_path, capsys, change, named):
     out = tmp_path / "out"

@@ -38,7 +38,7 @@ from treadgait_ros.collocation import Method, NlpSolver, OptimalControlProblem, 
 from treadgait_ros.errors import InputError
 from treadgait_ros.io.sto import StoTable
 from treadgait_ros.problems.gait_settings import GaitSettings
-from treadgait_ros.problems.gait_structure import GaitStructure, gait_structure
+from treadgait_ros.problems.gait_structure import GaitStructure, check_bilateral_compliance, gait_structure
 from treadgait_ros.problems.surface import ProblemKind, Surface, SurfaceKind, graded_gravity
 from treadgait_ros.models.muscle import MAX_NORM_TENDON_FORCE, MIN_NORM_TENDON_FORCE
 from treadgait_ros.models.naming import (activation_path, control_path, coordinate_kinds, speed_path,
@@ -256,13 +256,11 @@ def _periodicity(model, ocp: OptimalControlProblem, s: GaitStructure) -> None:
         if name != s.forward_coordinate:
             pairs.append((value_path(model, name), value_path(model, name)))
         pairs.append((speed_path(model, name), speed_path(model, name)))
+    check_bilateral_compliance(model.muscle_names, model.compliant_names)
     compliant = set(model.compliant_names)
     for left, right in s.muscle_pairs:
         pairs += [(activation_path(left), activation_path(right)),
                   (activation_path(right), activation_path(left))]
-        if (left in compliant) != (right in compliant):
-            raise InputError(f"bilateral periodicity needs both or neither of {left} and {right} "
-                             f"compliant (compliant: {sorted(compliant)})")
         if left in compliant:
             pairs += [(tendon_force_path(left), tendon_force_path(right)),
                       (tendon_force_path(right), tendon_force_path(left))]

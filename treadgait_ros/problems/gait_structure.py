@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from treadgait_ros.errors import ModelError
+from treadgait_ros.errors import InputError, ModelError
 
 SIDES = ("r", "l")
 
@@ -48,6 +48,16 @@ def _pairs(names: list[str], what: str) -> tuple[tuple[tuple[str, str], ...], tu
         else:
             central.append(n)
     return tuple(pairs), tuple(central)
+
+
+def check_bilateral_compliance(muscle_names, compliant) -> None:
+    """InputError unless each left / right muscle pair has compliant tendons on both sides or
+    neither (a half cycle's bilateral periodicity maps one side's tendon force onto the other's)."""
+    compliant = set(compliant)
+    for left, right in _pairs(list(muscle_names), "muscle")[0]:
+        if (left in compliant) != (right in compliant):
+            raise InputError(f"bilateral periodicity needs both or neither of {left} and {right} "
+                             f"compliant (compliant: {sorted(compliant)})")
 
 
 def gait_structure(model) -> GaitStructure:

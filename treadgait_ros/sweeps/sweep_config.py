@@ -31,6 +31,7 @@ from treadgait_ros.models.osim_reader import read_osim
 from treadgait_ros.planning import GaitService
 from treadgait_ros.problems.gait_settings import GaitSettings, load_gait_settings
 from treadgait_ros.problems.gait_strategy import first_starts
+from treadgait_ros.problems.gait_structure import check_bilateral_compliance
 from treadgait_ros.problems.surface import SurfaceKind
 from treadgait_ros.settings import default_parameters, load_parameters
 
@@ -155,10 +156,12 @@ def _edits(params: dict, model: ModelSpec) -> tuple[SweepEdit, ...]:
                              f"groups: {', '.join(groups) or 'none'})")
         name = ", ".join(label for label, _ in combo if label) or UNEDITED
         try:
-            edited = edits.apply(model)
+            compliant = tuple(m.name for m in edits.apply(model).muscles if not m.ignore_tendon_compliance)
+            if compliant:
+                check_bilateral_compliance(muscles, compliant)
         except InputError as err:
             raise InputError(f"sweep edits {name!r}: {err}") from None
-        edits = replace(edits, compliant_tendons=tuple(m.name for m in edited.muscles if not m.ignore_tendon_compliance))
+        edits = replace(edits, compliant_tendons=compliant)
         if edits in seen.values():
             other = next(k for k, v in seen.items() if v == edits)
             raise InputError(f"sweep edits {other!r} and {name!r} are the same edit")
