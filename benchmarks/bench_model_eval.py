@@ -3,7 +3,7 @@
     .venv/bin/python -m benchmarks.bench_model_eval [--model FILE] [--states N] [--repeats R]
 
 Ours: model.dynamics_residual (CasADi SX virtual machine, no code generation) and the
-Jacobian of the residual with respect to (q, qd, qdd, a, u), at N random states.
+Jacobian of the residual with respect to (q, qd, qdd, a, ft, u), at N random states.
 OpenSim: InverseDynamicsSolver.solve at the same states, in its own process (.venv-opensim),
 forces off (gravity only), so it does less work than our residual (no muscles or contacts).
 Ours is timed per Python call (one state) and per state inside one `.map(N)` call (what a
@@ -44,16 +44,17 @@ def main(argv=None) -> int:
     model = load_model(args.model)
     s = sample_states(model, args.states, 0, load_settings())
     u = np.zeros(model.n_actuators)
-    states = [(s["q"][k], s["qd"][k], s["qdd"][k], s["a"][k], u, s["belt_velocity"][k])
+    ft = s["ft"][:, list(model.compliant)]
+    states = [(s["q"][k], s["qd"][k], s["qdd"][k], s["a"][k], ft[k], u, s["belt_velocity"][k])
               for k in range(args.states)]
 
     residual = model.dynamics_residual
     x = [ca.SX.sym(residual.name_in(i), residual.sparsity_in(i)) for i in range(residual.n_in())]
-    inputs = ca.vertcat(*x[:5])
+    inputs = ca.vertcat(*x[:6])
     jac = ca.Function("residual_jacobian", x, [ca.jacobian(residual(*x), inputs)], FUNCTION_OPTIONS)
     t_res = _seconds_per_call(residual, states, args.repeats)
     t_jac = _seconds_per_call(jac, states, args.repeats)
-    stacked = [np.array([st[i] for st in states]).T for i in range(6)]
+    stacked = [np.array([st[i] for st in states]).T for i in range(7)]
     n = args.states
     t_res_map = _seconds_per_call(residual.map(n), [stacked], args.repeats) / n
     t_jac_map = _seconds_per_call(jac.map(n), [stacked], args.repeats) / n

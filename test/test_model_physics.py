@@ -72,15 +72,16 @@ def test_residual_is_the_sum_of_its_parts(gait):
     q, qd = _state(gait, 3)
     rng = np.random.default_rng(3)
     qdd, a, u, vb = rng.normal(size=10), rng.uniform(0, 1, 18), rng.uniform(-1, 1, 1), -1.2
-    expected = (np.array(gait.muscle_generalized_forces(a, q, qd))
+    ft = np.zeros(0)   # rigid tendons
+    expected = (np.array(gait.muscle_generalized_forces(a, ft, q, qd))
                 + np.array(gait.actuator_generalized_forces(u))
                 + np.array(gait.contact_generalized_forces(q, qd, vb))
                 - np.array(gait.generalized_forces(q, qd, qdd)))
-    assert np.allclose(gait.dynamics_residual(q, qd, qdd, a, u, vb), expected)
+    assert np.allclose(gait.dynamics_residual(q, qd, qdd, a, ft, u, vb), expected)
     lumbar = gait.coordinate_names.index("lumbar")
     assert float(gait.actuator_generalized_forces(u)[lumbar]) == pytest.approx(u[0])
-    tendon = np.array(gait.muscle_forces(a, q, qd)).ravel()
-    assert np.allclose(np.array(gait.muscle_generalized_forces(a, q, qd)).ravel(),
+    tendon = np.array(gait.muscle_forces(a, ft, q, qd)).ravel()
+    assert np.allclose(np.array(gait.muscle_generalized_forces(a, ft, q, qd)).ravel(),
                        np.array(gait.moment_arms(q)).T @ tendon)
 
 

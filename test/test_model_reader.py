@@ -59,7 +59,7 @@ def test_block_model_without_muscles():
     assert block.coordinate_names == ["block_rz", "block_tx", "block_ty"]
     assert len(block.actuator_names) == 3 and block.contact_names == ["block_contact"]
     assert block.total_mass == pytest.approx(62.0)
-    residual = block.dynamics_residual([0, 0, 0.2], [0, 0, 0], [0, 0, 0], [], [0, 0, 0], 0.0)
+    residual = block.dynamics_residual([0, 0, 0.2], [0, 0, 0], [0, 0, 0], [], [], [0, 0, 0], 0.0)
     assert float(residual[2]) == pytest.approx(-62 * 9.80665, rel=1e-9)  # in the air
     assert block.muscle_tendon_lengths([0, 0, 0.1]).shape == (0, 1)
     u = [0.1, 0.2, 0.3]
@@ -90,7 +90,7 @@ def test_edits_from_yaml_scale_mass_and_muscles(repo, gait):
     q, a = np.array([-0.2, 0, 0.9, 0.3, 0.3, -0.4, -0.4, 0.1, 0.1, 0.1]), np.full(18, 0.5)
     zeros = np.zeros(10)
     assert np.allclose(edited.generalized_forces(q, zeros, zeros), 1.1 * gait.generalized_forces(q, zeros, zeros))
-    ratio = np.array(edited.muscle_forces(a, q, zeros)).ravel() / np.array(gait.muscle_forces(a, q, zeros)).ravel()
+    ratio = np.array(edited.muscle_forces(a, [], q, zeros)).ravel() / np.array(gait.muscle_forces(a, [], q, zeros)).ravel()
     expected = [0.5 if n in ("soleus_r", "gastroc_r") else 1.0 for n in gait.muscle_names]
     assert np.allclose(ratio, expected)
     args = ModelEdits.from_args(["soleus_l=0.25"], 0.9)

@@ -112,37 +112,35 @@ def test_stiff_tendon_tends_to_the_rigid_muscle(achilles):
     q, qd = _standing(stiff)
     a = np.full(stiff.n_muscles, 0.3)
     ft = _static_tendon_forces(stiff, a, q, qd)
-    expected = np.array(rigid.muscle_forces(a, q, qd)).ravel()[list(stiff.compliant)]
+    expected = np.array(rigid.muscle_forces(a, np.zeros(0), q, qd)).ravel()[list(stiff.compliant)]
     fmax = np.array([stiff.muscles[i].max_isometric_force for i in stiff.compliant])
     assert ft * fmax == pytest.approx(expected, rel=1e-4)
     assert np.array(stiff.rigid_normalized_tendon_forces(a, q, qd)).ravel() * fmax == pytest.approx(expected)
     e = np.full(stiff.n_muscles, 0.4)
-    assert np.array(stiff.metabolic_rates_tendons(e, a, ft, np.zeros(stiff.n_compliant), q, qd)).ravel() == \
-        pytest.approx(np.array(rigid.metabolic_rates(e, a, q, qd)).ravel(), rel=1e-4)
+    assert np.array(stiff.metabolic_rates(e, a, ft, np.zeros(stiff.n_compliant), q, qd)).ravel() == \
+        pytest.approx(np.array(rigid.metabolic_rates(e, a, np.zeros(0), np.zeros(0), q, qd)).ravel(), rel=1e-4)
 
 
 def test_tendon_force_enters_the_dynamics(achilles):
     """A compliant muscle pulls with max_isometric_force x its normalized tendon force through its
-    moment arms; the rigid ones as before; without compliant muscles the two residuals agree."""
+    moment arms; the rigid ones as in the model without compliant tendons."""
     rng = np.random.default_rng(1)
     q, _ = _standing(achilles)
     qd, qdd = rng.normal(0, 1, achilles.nq), rng.normal(0, 5, achilles.nq)
     a, ft = rng.uniform(0.01, 1, achilles.n_muscles), rng.uniform(0, 1.5, achilles.n_compliant)
     u, vb = np.array([3.0]), np.zeros(achilles.n_contacts)
-    forces = np.array(achilles.muscle_forces(a, q, qd)).ravel()
+    rigid = load_model(GAIT_MODEL)
+    forces = np.array(rigid.muscle_forces(a, np.zeros(0), q, qd)).ravel()
     for j, i in enumerate(achilles.compliant):
         forces[i] = achilles.muscles[i].max_isometric_force * ft[j]
-    assert np.array(achilles.tendon_forces(a, ft, q, qd)).ravel() == pytest.approx(forces)
+    assert np.array(achilles.muscle_forces(a, ft, q, qd)).ravel() == pytest.approx(forces)
     arms = np.array(achilles.moment_arms(q))
-    tau = np.array(achilles.tendon_generalized_forces(a, ft, q, qd)).ravel()
+    tau = np.array(achilles.muscle_generalized_forces(a, ft, q, qd)).ravel()
     assert tau == pytest.approx(arms.T @ forces)
     expected = tau + np.array(achilles.actuator_generalized_forces(u)).ravel() \
         + np.array(achilles.contact_generalized_forces(q, qd, vb)).ravel() \
         - np.array(achilles.generalized_forces(q, qd, qdd)).ravel()
-    assert np.array(achilles.dynamics_residual_tendons(q, qd, qdd, a, ft, u, vb)).ravel() == pytest.approx(expected)
-    rigid = load_model(GAIT_MODEL)
-    assert np.array(rigid.dynamics_residual_tendons(q, qd, qdd, a, np.zeros(0), u, vb)).ravel() == \
-        pytest.approx(np.array(rigid.dynamics_residual(q, qd, qdd, a, u, vb)).ravel())
+    assert np.array(achilles.dynamics_residual(q, qd, qdd, a, ft, u, vb)).ravel() == pytest.approx(expected)
 
 
 @pytest.mark.opensim
@@ -166,7 +164,7 @@ def test_equilibrium_matches_opensim(achilles):
     args = (ft.T, dft.T, s["q"].T, s["qd"].T)
     lm, vm, lt = (np.array(x).T for x in model.compliant_fibers.map(n)(*args))
     ours = {"tendon_equilibrium_residual": np.array(model.tendon_equilibrium.map(n)(s["a"].T, *args)).T,
-            "tendon_force": np.array(model.tendon_forces.map(n)(s["a"].T, ft.T, s["q"].T, s["qd"].T)).T,
+            "tendon_force": np.array(model.muscle_forces.map(n)(s["a"].T, ft.T, s["q"].T, s["qd"].T)).T,
             "tendon_length": lt, "normalized_fiber_length": lm, "normalized_fiber_velocity": vm}
     far = ~near_switch_mask(model, s["q"])
     assert far.sum() > 0.8 * far.size

@@ -53,8 +53,9 @@ def test_gravity_generalized_forces_are_the_static_load(coarse_gait):
         q = rng.uniform(-0.5, 0.5, model.nq)
         a, u = np.full(model.n_muscles, 0.1), np.zeros(model.n_actuators)
         static = np.asarray(model.generalized_forces(q, zeros, zeros)).ravel()
-        gravity = np.asarray(model.dynamics_residual_in(q, zeros, zeros, a, u, 0.0, model.gravity)
-                             - model.dynamics_residual_in(q, zeros, zeros, a, u, 0.0, np.zeros(3))).ravel()
+        ft = np.zeros(0)
+        gravity = np.asarray(model.dynamics_residual_in(q, zeros, zeros, a, ft, u, 0.0, model.gravity)
+                             - model.dynamics_residual_in(q, zeros, zeros, a, ft, u, 0.0, np.zeros(3))).ravel()
         assert np.allclose(static, -gravity, rtol=1e-12, atol=1e-9)
 
 

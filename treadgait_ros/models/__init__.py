@@ -29,6 +29,8 @@ Names and sizes, in the .osim's order:
 
 CasADi functions (casadi.Function built from SX: call them on numbers, SX or MX, or
 `.map(N)` them over a mesh).  Column vectors: q, qd, qdd (nq,), a and e (n_muscles,),
+ft (n_compliant,) the compliant muscles' normalized tendon forces [max isometric forces] and
+dft their time derivatives [1/s] (both empty, size 0, when every tendon is rigid),
 u (n_actuators,), belt_velocity (n_contacts,) [m/s] = velocity of each contact's half-space
 along ground x (0: fixed ground; < 0: belt moving backwards; a scalar serves every contact,
 a vector puts the feet on belts of their own: split belts):
@@ -41,32 +43,26 @@ a vector puts the feet on belts of their own: split belts):
     model.muscle_tendon_lengths(q) -> (n_muscles,) [m]
     model.muscle_tendon_velocities(q, qd) -> (n_muscles,) [m/s] (lengthening positive)
     model.moment_arms(q) -> (n_muscles, nq) [m or dimensionless], = -d length / d q
-    model.muscle_forces(a, q, qd) -> (n_muscles,) tendon force [N], rigid tendon
+    model.muscle_forces(a, ft, q, qd) -> (n_muscles,) tendon force [N]: max_isometric_force x ft
+        for the compliant muscles, the rigid tendon's for the others
     model.activation_rate(e, a) -> da/dt (n_muscles,) [1/s]
-    model.muscle_generalized_forces(a, q, qd) -> (nq,)
-    model.actuator_generalized_forces(u) -> (nq,)
-    model.dynamics_residual(q, qd, qdd, a, u, belt_velocity) -> (nq,)
-        muscles + actuators + contacts - generalized_forces: zero when the motion is
-        dynamically consistent (implicit dynamics).
-    model.dynamics_residual_in(q, qd, qdd, a, u, belt_velocity, gravity) -> (nq,)
-        the same in a gravity field `gravity` (3,) [m/s^2, ground] of the call's (a grade's:
-        problems/surface.graded_gravity); with model.gravity, dynamics_residual.
-    Compliant tendons (models/muscle.py; ft (n_compliant,) normalized tendon forces [max
-    isometric forces], dft their time derivatives [1/s]; with no compliant muscle these are the
-    rigid functions with empty ft / dft):
-    model.tendon_forces(a, ft, q, qd) -> (n_muscles,) [N]: max_isometric_force x ft for the
-        compliant muscles, muscle_forces' rigid ones for the others
-    model.tendon_generalized_forces(a, ft, q, qd) -> (nq,)
+    model.muscle_generalized_forces(a, ft, q, qd) -> (nq,)
+    model.metabolic_rates(e, a, ft, dft, q, qd) -> (n_muscles,) [W] (models/metabolics.py;
+        compliant muscles at their fibers' length and speed)
+    model.normalized_fiber_lengths(q) -> (n_muscles,) rigid tendons' [optimal fiber lengths]
     model.tendon_equilibrium(a, ft, dft, q, qd) -> (n_compliant,) fiber-tendon equilibrium
         residual [max isometric forces]: ft minus the fiber force along the tendon
     model.compliant_fibers(ft, dft, q, qd) -> (lm_norm, vm_norm, tendon_length [m]), each
         (n_compliant,): normalized fiber length and speed [max contraction velocities]
-    model.metabolic_rates_tendons(e, a, ft, dft, q, qd) -> (n_muscles,) [W]: metabolic_rates with
-        the compliant muscles' fibers
     model.rigid_normalized_tendon_forces(a, q, qd) -> (n_compliant,): the rigid tendon's ft
         (a guess)
-    model.dynamics_residual_tendons(q, qd, qdd, a, ft, u, belt_velocity) -> (nq,), and
-    model.dynamics_residual_tendons_in(..., gravity): dynamics_residual(_in) with tendon_forces
+    model.actuator_generalized_forces(u) -> (nq,)
+    model.dynamics_residual(q, qd, qdd, a, ft, u, belt_velocity) -> (nq,)
+        muscles + actuators + contacts - generalized_forces: zero when the motion is
+        dynamically consistent (implicit dynamics).
+    model.dynamics_residual_in(q, qd, qdd, a, ft, u, belt_velocity, gravity) -> (nq,)
+        the same in a gravity field `gravity` (3,) [m/s^2, ground] of the call's (a grade's:
+        problems/surface.graded_gravity); with model.gravity, dynamics_residual.
     model.point_position(body, point_in_body) -> Function q -> (3,) in ground [m]
     model.point_velocity(body, point_in_body) -> Function (q, qd) -> (3,) [m/s]
     model.com_position(q) -> (3,); model.com_velocity(q, qd) -> (3,)

@@ -1,6 +1,7 @@
 """Forward dynamics and simulation from the implicit residual (for physics checks).
 
-The residual r(q, qd, qdd, a, u, v_belt) of Model.dynamics_residual is affine in qdd, so
+The residual r(q, qd, qdd, a, ft, u, v_belt) of Model.dynamics_residual (rigid tendons: ft
+empty) is affine in qdd, so
 qdd = -(dr/dqdd)^-1 r(q, qd, 0, ...). Locked coordinates keep zero acceleration (their
 residual is the constraint force that holds them and is dropped). `passive` leaves out
 muscles, actuators and contacts: the bare skeleton under gravity. Simulation integrates q, qd
@@ -11,10 +12,15 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
+from treadgait_ros.errors import InputError
+
 
 def forward_dynamics(model, locked: tuple[str, ...] = (), passive: bool = False) -> ca.Function:
     """Function (q, qd, a, u, belt_velocity) -> qdd [rad/s^2 or m/s^2]; `locked` names
-    coordinates held at their current value; `passive`: skeleton only (a, u ignored)."""
+    coordinates held at their current value; `passive`: skeleton only (a, u ignored). Rigid
+    tendons only, unless passive."""
+    if model.n_compliant and not passive:
+        raise InputError(f"forward dynamics takes rigid tendons only; compliant: {model.compliant_names}")
     for name in locked:
         model.coordinate_range(name)  # raises for an unknown coordinate
     free = [i for i, n in enumerate(model.coordinate_names) if n not in locked]
@@ -26,7 +32,7 @@ def forward_dynamics(model, locked: tuple[str, ...] = (), passive: bool = False)
     a, u = ca.SX.sym("a", model.n_muscles), ca.SX.sym("u", model.n_actuators)
     vb = ca.SX.sym("belt_velocity")
     r = (-model.generalized_forces(q, qd, qdd) if passive
-         else model.dynamics_residual(q, qd, qdd, a, u, vb))[free]
+         else model.dynamics_residual(q, qd, qdd, a, ca.SX(0, 1), u, vb))[free]
     jac = ca.jacobian(r, qdd_free)
     r0 = ca.substitute(r, qdd_free, ca.DM.zeros(len(free)))
     qdd[free] = -ca.solve(jac, r0)

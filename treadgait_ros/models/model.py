@@ -128,54 +128,45 @@ class Model:
                               for i, m in enumerate(spec.muscles)]) if spec.muscles else ca.SX(0, 1)
         rates = ca.vertcat(*[muscle.activation_rate_expr(m, e[i], a[i])
                              for i, m in enumerate(spec.muscles)]) if spec.muscles else ca.SX(0, 1)
-        tau_muscles = ca.mtimes(arms.T, forces) if spec.muscles else ca.SX.zeros(self.nq)
         self.muscle_tendon_lengths = fn("muscle_tendon_lengths", [q], [lengths], ["q"], ["lmt"])
         self.muscle_tendon_velocities = fn("muscle_tendon_velocities", [q, qd], [speeds],
                                            ["q", "qd"], ["vmt"])
         self.moment_arms = fn("moment_arms", [q], [arms], ["q"], ["moment_arms"])
-        self.muscle_forces = fn("muscle_forces", [a, q, qd], [forces], ["a", "q", "qd"],
-                                ["tendon_force"])
         self.activation_rate = fn("activation_rate", [e, a], [rates], ["e", "a"], ["adot"])
         fibers = ca.vertcat(*[muscle.fiber_kinematics(m, lengths[i], speeds[i])[0]
                               for i, m in enumerate(spec.muscles)]) if spec.muscles else ca.SX(0, 1)
         self.normalized_fiber_lengths = fn("normalized_fiber_lengths", [q], [fibers], ["q"], ["lm_norm"])
         energy = ca.vertcat(*[metabolics.metabolic_rate_expr(m, e[i], a[i], lengths[i], speeds[i])
                               for i, m in enumerate(spec.muscles)]) if spec.muscles else ca.SX(0, 1)
-        self.metabolic_rates = fn("metabolic_rates", [e, a, q, qd], [energy], ["e", "a", "q", "qd"],
-                                  ["edot"])
-        self.muscle_generalized_forces = fn("muscle_generalized_forces", [a, q, qd],
-                                            [tau_muscles], ["a", "q", "qd"], ["tau"])
 
         # Compliant tendons: ft (n_compliant,) normalized tendon forces (states), dft their time
         # derivatives [1/s]. The tendon force of such a muscle is max_isometric_force * ft; the
-        # others keep the rigid-tendon force above. With no compliant muscle these equal the
-        # rigid functions.
+        # others keep the rigid-tendon force. Empty ft, dft: every tendon rigid.
         ft = ca.SX.sym("ft", self.n_compliant)
         dft = ca.SX.sym("dft", self.n_compliant)
-        forces_c = ca.SX(forces) if spec.muscles else ca.SX(0, 1)
         equilibrium, lm_c, vm_c, lt_c = [], [], [], []
-        energy_c = ca.SX(energy) if spec.muscles else ca.SX(0, 1)
+        forces_t, energy_c = ca.SX(forces), ca.SX(energy)
         for j, i in enumerate(self.compliant):
             m = spec.muscles[i]
-            forces_c[i] = m.max_isometric_force * ft[j]
+            forces_t[i] = m.max_isometric_force * ft[j]
             equilibrium.append(muscle.tendon_equilibrium_residual(m, a[i], lengths[i], speeds[i], ft[j], dft[j]))
             lm, _, vm, lt = muscle.compliant_fiber_kinematics(m, lengths[i], speeds[i], ft[j], dft[j])
             lm_c.append(lm)
             vm_c.append(vm)
             lt_c.append(lt)
             energy_c[i] = metabolics.metabolic_rate_expr(m, e[i], a[i], lengths[i], speeds[i], (lm, vm))
-        tau_muscles_c = ca.mtimes(arms.T, forces_c) if spec.muscles else ca.SX.zeros(self.nq)
+        tau_muscles = ca.mtimes(arms.T, forces_t) if spec.muscles else ca.SX.zeros(self.nq)
         column = (lambda items: ca.vertcat(*items)) if self.compliant else (lambda items: ca.SX(0, 1))
-        self.tendon_forces = fn("tendon_forces", [a, ft, q, qd], [forces_c], ["a", "ft", "q", "qd"],
+        self.muscle_forces = fn("muscle_forces", [a, ft, q, qd], [forces_t], ["a", "ft", "q", "qd"],
                                 ["tendon_force"])
-        self.tendon_generalized_forces = fn("tendon_generalized_forces", [a, ft, q, qd], [tau_muscles_c],
+        self.muscle_generalized_forces = fn("muscle_generalized_forces", [a, ft, q, qd], [tau_muscles],
                                             ["a", "ft", "q", "qd"], ["tau"])
+        self.metabolic_rates = fn("metabolic_rates", [e, a, ft, dft, q, qd], [energy_c],
+                                  ["e", "a", "ft", "dft", "q", "qd"], ["edot"])
         self.tendon_equilibrium = fn("tendon_equilibrium", [a, ft, dft, q, qd], [column(equilibrium)],
                                      ["a", "ft", "dft", "q", "qd"], ["residual"])
         self.compliant_fibers = fn("compliant_fibers", [ft, dft, q, qd], [column(lm_c), column(vm_c), column(lt_c)],
                                    ["ft", "dft", "q", "qd"], ["lm_norm", "vm_norm", "tendon_length"])
-        self.metabolic_rates_tendons = fn("metabolic_rates_tendons", [e, a, ft, dft, q, qd], [energy_c],
-                                          ["e", "a", "ft", "dft", "q", "qd"], ["edot"])
         self.rigid_normalized_tendon_forces = fn(
             "rigid_normalized_tendon_forces", [a, q, qd],
             [column([forces[i] / spec.muscles[i].max_isometric_force for i in self.compliant])],
@@ -214,19 +205,13 @@ class Model:
                                              [tau_contact], ["q", "qd", "belt_velocity"], ["tau"])
 
         residual = tau_muscles + tau_act + tau_contact - tau
-        self.dynamics_residual = fn("dynamics_residual", [q, qd, qdd, a, u, vb], [residual],
-                                    ["q", "qd", "qdd", "a", "u", "belt_velocity"], ["residual"])
+        self.dynamics_residual = fn("dynamics_residual", [q, qd, qdd, a, ft, u, vb], [residual],
+                                    ["q", "qd", "qdd", "a", "ft", "u", "belt_velocity"], ["residual"])
         g = ca.SX.sym("gravity", 3)
         graded = tau_muscles + tau_act + tau_contact - mb.inverse_dynamics_expr(g)
-        self.dynamics_residual_in = fn("dynamics_residual_in", [q, qd, qdd, a, u, vb, g], [graded],
-                                       ["q", "qd", "qdd", "a", "u", "belt_velocity", "gravity"], ["residual"])
-        residual_c = tau_muscles_c + tau_act + tau_contact - tau
-        self.dynamics_residual_tendons = fn("dynamics_residual_tendons", [q, qd, qdd, a, ft, u, vb], [residual_c],
-                                            ["q", "qd", "qdd", "a", "ft", "u", "belt_velocity"], ["residual"])
-        graded_c = tau_muscles_c + tau_act + tau_contact - mb.inverse_dynamics_expr(g)
-        self.dynamics_residual_tendons_in = fn(
-            "dynamics_residual_tendons_in", [q, qd, qdd, a, ft, u, vb, g], [graded_c],
-            ["q", "qd", "qdd", "a", "ft", "u", "belt_velocity", "gravity"], ["residual"])
+        self.dynamics_residual_in = fn("dynamics_residual_in", [q, qd, qdd, a, ft, u, vb, g], [graded],
+                                       ["q", "qd", "qdd", "a", "ft", "u", "belt_velocity", "gravity"],
+                                       ["residual"])
 
     def exact_muscle_tendon_lengths(self) -> ca.Function:
         """Function q -> OpenSim's non-smooth lengths (hard conditional-point switches),

@@ -263,7 +263,7 @@ def _problem(model, motion: BlockMotion, study: BlockStudy, kind: str) -> BlockP
     ocp.set_final_time(motion.duration)
     ocp.set_der(q, qd)
     weight = model.weight
-    residual = model.dynamics_residual(q, qd, ocp.der(qd), ca.SX(0, 1), u, study.belt_velocity)
+    residual = model.dynamics_residual(q, qd, ocp.der(qd), ca.SX(0, 1), ca.SX(0, 1), u, study.belt_velocity)
     ocp.add_implicit_dynamics(residual / weight)
     force, point = model.contact_forces(q, qd, study.belt_velocity)
     grf = ca.vertcat(ca.sum2(force), point[:, 0])

@@ -105,6 +105,14 @@ def coordinate_series(model, solution: Solution) -> tuple[np.ndarray, np.ndarray
             stacked(solution, [speed_path(model, c) for c in model.coordinate_names]))
 
 
+def tendon_series(model, solution: Solution) -> tuple[np.ndarray, np.ndarray]:
+    """(ft, dft), each (n_compliant, n): the compliant muscles' normalized tendon forces and
+    their rates [1/s] on a solution's points (0 rows when every tendon is rigid)."""
+    n = solution.time.size
+    return tuple(stacked(solution, [path(m) for m in model.compliant_names]).reshape(model.n_compliant, n)
+                 for path in (tendon_force_path, tendon_force_rate_path))
+
+
 def contact_belt_velocities(model, structure: GaitStructure, surface: Surface) -> np.ndarray:
     """(n_contacts,) velocity along ground x (m/s) of the surface under each contact."""
     side = {i: s for s in SIDES for i in structure.foot_contacts[s]}
@@ -173,13 +181,8 @@ def metabolic_cost_of_transport(model, half: Solution, speed: float) -> float:
     q, qd = coordinate_series(model, half)
     a = stacked(half, [activation_path(m) for m in model.muscle_names])
     e = stacked(half, [control_path(m) for m in model.muscle_names])
-    if model.n_compliant:
-        ft = stacked(half, [tendon_force_path(m) for m in model.compliant_names])
-        dft = stacked(half, [tendon_force_rate_path(m) for m in model.compliant_names])
-        rates = model.metabolic_rates_tendons.map(n)(e, a, ft, dft, q, qd)
-    else:
-        rates = model.metabolic_rates.map(n)(e, a, q, qd)
-    rate = np.asarray(rates).sum(axis=0) + basal_rate(model.total_mass)
+    ft, dft = tendon_series(model, half)
+    rate = np.asarray(model.metabolic_rates.map(n)(e, a, ft, dft, q, qd)).sum(axis=0) + basal_rate(model.total_mass)
     return float(np.trapezoid(rate, half.time) / (model.total_mass * speed * half.duration))
 
 
@@ -193,8 +196,8 @@ def stride_powers(model, structure: GaitStructure, stride: Solution, surface: Su
     a = stacked(stride, [activation_path(m) for m in model.muscle_names])
     u = stacked(stride, [control_path(c) for c in model.actuator_names])
     vb = np.tile(contact_belt_velocities(model, structure, surface)[:, None], (1, n))
-    ft = stacked(stride, [tendon_force_path(m) for m in model.compliant_names]).reshape(model.n_compliant, n)
-    tau = np.asarray(model.tendon_generalized_forces.map(n)(a, ft, q, qd)) \
+    ft, _ = tendon_series(model, stride)
+    tau = np.asarray(model.muscle_generalized_forces.map(n)(a, ft, q, qd)) \
         + np.asarray(model.actuator_generalized_forces.map(n)(u))
     force_x = np.asarray(model.contact_forces.map(n)(q, qd, vb)[0])[0].reshape(n, -1)
     contact = (np.asarray(model.contact_generalized_forces.map(n)(q, qd, vb)) * qd).sum(axis=0) \

@@ -136,13 +136,13 @@ def _build(model, settings: GaitSettings, surface_kind: SurfaceKind, kind: Probl
         belt_velocity = ca.vertcat(*[-(right_speed if i in right else speed) for i in range(model.n_contacts)])
     else:
         belt_velocity = ca.SX(0.0)
-    q, qd, a, e, u, passive = declare_gait_dynamics(model, settings, ocp, structure, belt_velocity, grade)
+    symbols = declare_gait_dynamics(model, settings, ocp, structure, belt_velocity, grade)
     if split:
         _stride_periodicity(model, ocp, structure)
     else:
         _periodicity(model, ocp, structure)
     mean_speed = 0.5 * (speed + right_speed) if split else speed
-    return ocp, structure, (q, qd, a, e, u, mean_speed, passive)
+    return ocp, structure, symbols, mean_speed
 
 
 def declare_gait_dynamics(model, settings: GaitSettings, ocp: OptimalControlProblem, structure: GaitStructure,
@@ -154,7 +154,7 @@ def declare_gait_dynamics(model, settings: GaitSettings, ocp: OptimalControlProb
     contacts on `belt_velocity` [m/s along ground x: a scalar, one per contact, or an expression
     of ocp.t]. initial / final: state
     name -> value at t0 / tf (default: the forward translation 0 at t0). Returns (q, qd, a, e,
-    u, passive generalized forces)."""
+    u, ft, dft, passive generalized forces); ft, dft empty when every tendon is rigid."""
     names = model.coordinate_names
     bounds = coordinate_bounds(model, settings)
     initial = {value_path(model, structure.forward_coordinate): 0.0} if initial is None else initial
@@ -180,6 +180,7 @@ def declare_gait_dynamics(model, settings: GaitSettings, ocp: OptimalControlProb
     ocp.set_der(a, model.activation_rate(e, a))
     # compliant tendons (De Groote et al. 2016, formulation 3, as Moco): the normalized tendon
     # force a state, its derivative a control, fiber-tendon equilibrium a path constraint
+    ft = dft = ca.SX(0, 1)
     if model.n_compliant:
         paths_ft = [tendon_force_path(m) for m in model.compliant_names]
         ft = ocp.add_states(paths_ft, MIN_NORM_TENDON_FORCE, MAX_NORM_TENDON_FORCE, guess=0.1,
@@ -194,41 +195,24 @@ def declare_gait_dynamics(model, settings: GaitSettings, ocp: OptimalControlProb
                    else settings.translational_residual_scale for n in names])
     # gravity in the residual itself: adding the generalized forces of (graded - model) gravity
     # to the model's residual cost 13 % an iteration (0.162 against 0.144 s, 1.2 m/s, compiled)
-    if not model.n_compliant:
-        residual = model.dynamics_residual(q, qd, ocp.der(qd), a, u, belt_velocity) if grade is None else \
-            model.dynamics_residual_in(q, qd, ocp.der(qd), a, u, belt_velocity, graded_gravity(model.gravity, grade))
-    elif grade is None:
-        residual = model.dynamics_residual_tendons(q, qd, ocp.der(qd), a, ft, u, belt_velocity)
-    else:
-        residual = model.dynamics_residual_tendons_in(q, qd, ocp.der(qd), a, ft, u, belt_velocity,
-                                                      graded_gravity(model.gravity, grade))
+    residual = model.dynamics_residual(q, qd, ocp.der(qd), a, ft, u, belt_velocity) if grade is None else \
+        model.dynamics_residual_in(q, qd, ocp.der(qd), a, ft, u, belt_velocity, graded_gravity(model.gravity, grade))
     passive = passive_generalized_forces_expr(names, settings.passive_joints, settings.passive_damping, q, qd) \
         if settings.passive_torques else ca.SX.zeros(len(names))
     ocp.add_implicit_dynamics((residual + passive) / scale)
-    return q, qd, a, e, u, passive
-
-
-def tendon_symbols(model, ocp: OptimalControlProblem) -> tuple:
-    """(ft, dft): the symbols of the compliant muscles' normalized tendon forces and their rates
-    declared by declare_gait_dynamics (empty without compliant muscles)."""
-    def column(paths):
-        return ca.vertcat(*[ocp.variable(p).symbol for p in paths]) if paths else ca.SX(0, 1)
-    return (column([tendon_force_path(m) for m in model.compliant_names]),
-            column([tendon_force_rate_path(m) for m in model.compliant_names]))
+    return q, qd, a, e, u, ft, dft, passive
 
 
 def add_costs_per_distance(model, settings: GaitSettings, ocp: OptimalControlProblem, symbols: tuple,
                            distance) -> None:
     """The cost terms of settings.cost_weights (gait_settings.COST_TERMS), each weight x its
     integral over the problem / `distance` [m] walked on the surface. symbols: declare_gait_dynamics'."""
-    q, qd, a, e, u, passive = symbols
+    q, qd, a, e, u, ft, dft, passive = symbols
     p = settings.effort_exponent
     terms = {"effort": lambda: ca.sum1(ca.fabs(e) ** p) + ca.sum1(ca.fabs(u) ** p),
              "joint_acceleration": lambda: ca.sumsqr(ocp.der(qd)),
              "activation_rate": lambda: ca.sumsqr(model.activation_rate(e, a)),
-             "metabolic_energy": lambda: ca.sum1(
-                 model.metabolic_rates_tendons(e, a, *tendon_symbols(model, ocp), q, qd) if model.n_compliant
-                 else model.metabolic_rates(e, a, q, qd)) / model.total_mass,
+             "metabolic_energy": lambda: ca.sum1(model.metabolic_rates(e, a, ft, dft, q, qd)) / model.total_mass,
              "passive_torque": lambda: ca.sumsqr(passive)}
     for term, weight in settings.cost_weights.items():
         if weight:
@@ -278,8 +262,8 @@ def tracking_problem(model, settings: GaitSettings, surface_kind: str, reference
                      graded: bool = False) -> GaitProblem:
     """Track reference coordinates (forward translation zeroed on a treadmill) over the
     reference's duration, plus squared activations and lumbar control."""
-    ocp, structure, (q, qd, a, e, u, _, _) = _build(model, settings, surface_kind, ProblemKind.TRACKING,
-                                                    graded=graded)
+    ocp, structure, (q, qd, a, e, u, *_), _ = _build(model, settings, surface_kind, ProblemKind.TRACKING,
+                                                     graded=graded)
     duration = float(reference.time[-1] - reference.time[0])
     ocp.set_final_time(duration)
     time = reference.time - reference.time[0]
@@ -317,8 +301,8 @@ def split_belt_problem(model, settings: GaitSettings, graded: bool = False) -> G
 
 
 def _predictive(model, settings: GaitSettings, surface_kind: str, split: bool, graded: bool) -> GaitProblem:
-    ocp, structure, (q, qd, a, e, u, speed, passive) = _build(model, settings, surface_kind,
-                                                              ProblemKind.PREDICTIVE, split, graded)
+    ocp, structure, symbols, speed = _build(model, settings, surface_kind, ProblemKind.PREDICTIVE, split, graded)
+    q = symbols[0]
     lo, hi = (2 * t for t in settings.step_time_bounds) if split else settings.step_time_bounds
     ocp.set_final_time(lower=lo, upper=hi, guess=0.5 * (lo + hi))
     com_x = model.com_position(q)[0]
@@ -329,5 +313,5 @@ def _predictive(model, settings: GaitSettings, surface_kind: str, split: bool, g
     # speed * tf wherever the average-speed constraint holds; the latter stays positive at
     # every iterate, so the cost is smooth on the whole search space.
     distance = speed * ocp.tf
-    add_costs_per_distance(model, settings, ocp, (q, qd, a, e, u, passive), distance)
+    add_costs_per_distance(model, settings, ocp, symbols, distance)
     return _problem(settings, surface_kind, ProblemKind.PREDICTIVE, ocp, structure, split, graded)

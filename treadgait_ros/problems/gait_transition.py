@@ -147,11 +147,11 @@ def transition_problem(model, settings: GaitSettings, ramp: SpeedRamp, start_gai
     first = end_state(model, structure, start_gait, mirrored=False)
     last = end_state(model, structure, end_gait, mirrored=steps % 2 == 1)
     last.pop(value_path(model, structure.forward_coordinate))   # free: the body may drift on the belt
-    q, qd, a, e, u, passive = declare_gait_dynamics(model, settings, ocp, structure, belt_velocity, grade,
-                                                    initial=first, final=last)
+    symbols = declare_gait_dynamics(model, settings, ocp, structure, belt_velocity, grade,
+                                    initial=first, final=last)
     # held by its bounds, an unknown scaled by 1 s: the point function holds no duration
     ocp.set_final_time(step_duration(steps, start_gait.duration, end_gait.duration), scale=1.0, unknown=True)
-    add_costs_per_distance(model, settings, ocp, (q, qd, a, e, u, passive), v1 * ocp.tf - (v1 - v0) * ramp_time / 2)
+    add_costs_per_distance(model, settings, ocp, symbols, v1 * ocp.tf - (v1 - v0) * ramp_time / 2)
     method = Method(settings.scheme, (intervals or settings.intervals) * steps)
     return TransitionProblem(ocp, Transcription(ocp, method), steps)
 
