@@ -59,7 +59,7 @@ def test_block_model_without_muscles():
     assert block.coordinate_names == ["block_rz", "block_tx", "block_ty"]
     assert len(block.actuator_names) == 3 and block.contact_names == ["block_contact"]
     assert block.total_mass == pytest.approx(62.0)
-    residual = block.dynamics_residual([0, 0, 0.2], [0, 0, 0], [0, 0, 0], [], [0, 0, 0], 0.0)
+    residual = block.dynamics_residual([0, 0, 0.2], [0, 0, 0], [0, 0, 0], [], [], [0, 0, 0], 0.0)
     assert float(residual[2]) == pytest.approx(-62 * 9.80665, rel=1e-9)  # in the air
     assert block.muscle_tendon_lengths([0, 0, 0.1]).shape == (0, 1)
     u = [0.1, 0.2, 0.3]
@@ -90,7 +90,7 @@ def test_edits_from_yaml_scale_mass_and_muscles(repo, gait):
     q, a = np.array([-0.2, 0, 0.9, 0.3, 0.3, -0.4, -0.4, 0.1, 0.1, 0.1]), np.full(18, 0.5)
     zeros = np.zeros(10)
     assert np.allclose(edited.generalized_forces(q, zeros, zeros), 1.1 * gait.generalized_forces(q, zeros, zeros))
-    ratio = np.array(edited.muscle_forces(a, q, zeros)).ravel() / np.array(gait.muscle_forces(a, q, zeros)).ravel()
+    ratio = np.array(edited.muscle_forces(a, [], q, zeros)).ravel() / np.array(gait.muscle_forces(a, [], q, zeros)).ravel()
     expected = [0.5 if n in ("soleus_r", "gastroc_r") else 1.0 for n in gait.muscle_names]
     assert np.allclose(ratio, expected)
     args = ModelEdits.from_args(["soleus_l=0.25"], 0.9)
@@ -187,8 +187,20 @@ def test_unsupported_path_elements(tmp_path, repo):
         read_osim(_variant(tmp_path, "<PathWrapSet>\n\t\t\t\t\t\t\t<objects />", wrap, arm))
     with pytest.raises(ModelError, match="PiecewiseLinearFunction"):
         read_osim(_variant(tmp_path, "Constant>", "PiecewiseLinearFunction>", arm))
-    with pytest.raises(ModelError, match="compliant tendons"):
-        read_osim(_variant(tmp_path, "<ignore_tendon_compliance>true", "<ignore_tendon_compliance>false", arm))
+
+
+def test_compliant_tendons_are_read(tmp_path, repo):
+    """ignore_tendon_compliance false makes a muscle compliant, with its file's tendon strain at
+    one normalized force (0.049, OpenSim's default, when absent)."""
+    arm = repo / "test" / "data" / "two_link_arm.osim"
+    rigid = read_osim(arm)
+    assert all(m.ignore_tendon_compliance for m in rigid.muscles)
+    compliant = read_osim(_variant(tmp_path, "<ignore_tendon_compliance>true", "<ignore_tendon_compliance>false", arm))
+    assert not any(m.ignore_tendon_compliance for m in compliant.muscles)
+    assert all(m.tendon_strain_at_one_norm_force == pytest.approx(0.049) for m in compliant.muscles)
+    gait = read_osim(GAIT_MODEL)
+    assert all(m.ignore_tendon_compliance and m.tendon_strain_at_one_norm_force == pytest.approx(0.049)
+               for m in gait.muscles)
 
 
 def test_missing_and_malformed_files(tmp_path):

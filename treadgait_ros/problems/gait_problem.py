@@ -3,7 +3,9 @@ on split belts.
 
 Unknowns: coordinates q and speeds qd, muscle activations a (states); muscle excitations e
 and the lumbar actuator's control (controls); accelerations der(qd) tied by the implicit
-multibody residual. Both problems impose bilateral periodicity (right at the end = left at
+multibody residual. A muscle with a compliant tendon adds its normalized tendon force (a state,
+periodic like the activations) and that force's rate (a control, 1/s), tied by fiber-tendon
+equilibrium (a path constraint; models/muscle.py). Both problems impose bilateral periodicity (right at the end = left at
 the start and vice versa; central coordinates periodic except the forward translation;
 all speeds, activations and the lumbar control).
 
@@ -36,9 +38,11 @@ from treadgait_ros.collocation import Method, NlpSolver, OptimalControlProblem, 
 from treadgait_ros.errors import InputError
 from treadgait_ros.io.sto import StoTable
 from treadgait_ros.problems.gait_settings import GaitSettings
-from treadgait_ros.problems.gait_structure import GaitStructure, gait_structure
+from treadgait_ros.problems.gait_structure import GaitStructure, check_bilateral_compliance, gait_structure
 from treadgait_ros.problems.surface import ProblemKind, Surface, SurfaceKind, graded_gravity
-from treadgait_ros.models.naming import activation_path, control_path, coordinate_kinds, speed_path, value_path
+from treadgait_ros.models.muscle import MAX_NORM_TENDON_FORCE, MIN_NORM_TENDON_FORCE
+from treadgait_ros.models.naming import (activation_path, control_path, coordinate_kinds, speed_path,
+                                         tendon_force_path, tendon_force_rate_path, value_path)
 from treadgait_ros.models.passive_torques import passive_generalized_forces_expr
 
 
@@ -46,6 +50,9 @@ SPEED = "walking_speed"  # the NLP parameter: speed relative to the surface, m/s
 RIGHT_SPEED = "right_belt_speed"  # split belts: the right belt's speed, m/s
 GRADE = "grade"  # the surface's incline, rad, uphill positive
 GRADE_LIMIT = np.pi / 4  # rad: the grade parameter's bounds, wider than any request
+# |d(normalized tendon force)/dt| bound, 1/s: Moco's implicit_auxiliary_derivative_bounds
+TENDON_FORCE_RATE_BOUND = 1000.0
+TENDON_FORCE_RATE_SCALE = 10.0   # 1/s: a tendon loaded to max isometric force in 0.1 s
 
 
 @dataclass
@@ -129,24 +136,25 @@ def _build(model, settings: GaitSettings, surface_kind: SurfaceKind, kind: Probl
         belt_velocity = ca.vertcat(*[-(right_speed if i in right else speed) for i in range(model.n_contacts)])
     else:
         belt_velocity = ca.SX(0.0)
-    q, qd, a, e, u, passive = declare_gait_dynamics(model, settings, ocp, structure, belt_velocity, grade)
+    symbols = declare_gait_dynamics(model, settings, ocp, structure, belt_velocity, grade)
     if split:
         _stride_periodicity(model, ocp, structure)
     else:
         _periodicity(model, ocp, structure)
     mean_speed = 0.5 * (speed + right_speed) if split else speed
-    return ocp, structure, (q, qd, a, e, u, mean_speed, passive)
+    return ocp, structure, symbols, mean_speed
 
 
 def declare_gait_dynamics(model, settings: GaitSettings, ocp: OptimalControlProblem, structure: GaitStructure,
                           belt_velocity, grade, initial: dict | None = None, final: dict | None = None) -> tuple:
-    """Declare a gait problem's states (q, qd, activations), controls (excitations, actuator
-    controls) and dynamics (implicit multibody residual with gravity rotated by `grade` [rad;
-    None: level, the model's gravity],
-    passive torques when enabled) on `ocp`, each foot's contacts on `belt_velocity` [m/s along
-    ground x: a scalar, one per contact, or an expression of ocp.t]. initial / final: state
+    """Declare a gait problem's states (q, qd, activations, compliant muscles' normalized tendon
+    forces), controls (excitations, actuator controls, tendon force rates [1/s]) and dynamics
+    (implicit multibody residual with gravity rotated by `grade` [rad; None: level, the model's
+    gravity], passive torques when enabled; fiber-tendon equilibrium) on `ocp`, each foot's
+    contacts on `belt_velocity` [m/s along ground x: a scalar, one per contact, or an expression
+    of ocp.t]. initial / final: state
     name -> value at t0 / tf (default: the forward translation 0 at t0). Returns (q, qd, a, e,
-    u, passive generalized forces)."""
+    u, ft, dft, passive generalized forces); ft, dft empty when every tendon is rigid."""
     names = model.coordinate_names
     bounds = coordinate_bounds(model, settings)
     initial = {value_path(model, structure.forward_coordinate): 0.0} if initial is None else initial
@@ -170,29 +178,41 @@ def declare_gait_dynamics(model, settings: GaitSettings, ocp: OptimalControlProb
                          scale=10.0, guess=0.0)
     ocp.set_der(q, qd)
     ocp.set_der(a, model.activation_rate(e, a))
+    # compliant tendons (De Groote et al. 2016, formulation 3, as Moco): the normalized tendon
+    # force a state, its derivative a control, fiber-tendon equilibrium a path constraint
+    ft = dft = ca.SX(0, 1)
+    if model.n_compliant:
+        paths_ft = [tendon_force_path(m) for m in model.compliant_names]
+        ft = ocp.add_states(paths_ft, MIN_NORM_TENDON_FORCE, MAX_NORM_TENDON_FORCE, guess=0.1,
+                            initial=ends(paths_ft, initial), final=ends(paths_ft, final))
+        dft = ocp.add_controls([tendon_force_rate_path(m) for m in model.compliant_names],
+                               -TENDON_FORCE_RATE_BOUND, TENDON_FORCE_RATE_BOUND,
+                               scale=TENDON_FORCE_RATE_SCALE, guess=0.0)
+        ocp.set_der(ft, dft)
+        ocp.add_path_constraint(model.tendon_equilibrium(a, ft, dft, q, qd), 0.0, 0.0, "tendon equilibrium")
     kinds = coordinate_kinds(model)
     scale = ca.DM([settings.rotational_residual_scale if kinds[n] == "rotational"
                    else settings.translational_residual_scale for n in names])
     # gravity in the residual itself: adding the generalized forces of (graded - model) gravity
     # to the model's residual cost 13 % an iteration (0.162 against 0.144 s, 1.2 m/s, compiled)
-    residual = model.dynamics_residual(q, qd, ocp.der(qd), a, u, belt_velocity) if grade is None else \
-        model.dynamics_residual_in(q, qd, ocp.der(qd), a, u, belt_velocity, graded_gravity(model.gravity, grade))
+    residual = model.dynamics_residual(q, qd, ocp.der(qd), a, ft, u, belt_velocity) if grade is None else \
+        model.dynamics_residual_in(q, qd, ocp.der(qd), a, ft, u, belt_velocity, graded_gravity(model.gravity, grade))
     passive = passive_generalized_forces_expr(names, settings.passive_joints, settings.passive_damping, q, qd) \
         if settings.passive_torques else ca.SX.zeros(len(names))
     ocp.add_implicit_dynamics((residual + passive) / scale)
-    return q, qd, a, e, u, passive
+    return q, qd, a, e, u, ft, dft, passive
 
 
 def add_costs_per_distance(model, settings: GaitSettings, ocp: OptimalControlProblem, symbols: tuple,
                            distance) -> None:
     """The cost terms of settings.cost_weights (gait_settings.COST_TERMS), each weight x its
     integral over the problem / `distance` [m] walked on the surface. symbols: declare_gait_dynamics'."""
-    q, qd, a, e, u, passive = symbols
+    q, qd, a, e, u, ft, dft, passive = symbols
     p = settings.effort_exponent
     terms = {"effort": lambda: ca.sum1(ca.fabs(e) ** p) + ca.sum1(ca.fabs(u) ** p),
              "joint_acceleration": lambda: ca.sumsqr(ocp.der(qd)),
              "activation_rate": lambda: ca.sumsqr(model.activation_rate(e, a)),
-             "metabolic_energy": lambda: ca.sum1(model.metabolic_rates(e, a, q, qd)) / model.total_mass,
+             "metabolic_energy": lambda: ca.sum1(model.metabolic_rates(e, a, ft, dft, q, qd)) / model.total_mass,
              "passive_torque": lambda: ca.sumsqr(passive)}
     for term, weight in settings.cost_weights.items():
         if weight:
@@ -206,6 +226,7 @@ def _stride_periodicity(model, ocp: OptimalControlProblem, s: GaitStructure) -> 
     pairs = [(value_path(model, n),) * 2 for n in names]
     pairs += [(speed_path(model, n),) * 2 for n in model.coordinate_names]
     pairs += [(activation_path(m),) * 2 for m in model.muscle_names]
+    pairs += [(tendon_force_path(m),) * 2 for m in model.compliant_names]
     pairs += [(control_path(n),) * 2 for n in model.actuator_names]
     ocp.add_periodicity(pairs, name="stride periodicity")
 
@@ -219,9 +240,14 @@ def _periodicity(model, ocp: OptimalControlProblem, s: GaitStructure) -> None:
         if name != s.forward_coordinate:
             pairs.append((value_path(model, name), value_path(model, name)))
         pairs.append((speed_path(model, name), speed_path(model, name)))
+    check_bilateral_compliance(model.muscle_names, model.compliant_names)
+    compliant = set(model.compliant_names)
     for left, right in s.muscle_pairs:
         pairs += [(activation_path(left), activation_path(right)),
                   (activation_path(right), activation_path(left))]
+        if left in compliant:
+            pairs += [(tendon_force_path(left), tendon_force_path(right)),
+                      (tendon_force_path(right), tendon_force_path(left))]
     pairs += [(control_path(n), control_path(n)) for n in model.actuator_names]
     ocp.add_periodicity(pairs, name="bilateral periodicity")
 
@@ -236,8 +262,8 @@ def tracking_problem(model, settings: GaitSettings, surface_kind: str, reference
                      graded: bool = False) -> GaitProblem:
     """Track reference coordinates (forward translation zeroed on a treadmill) over the
     reference's duration, plus squared activations and lumbar control."""
-    ocp, structure, (q, qd, a, e, u, _, _) = _build(model, settings, surface_kind, ProblemKind.TRACKING,
-                                                    graded=graded)
+    ocp, structure, (q, qd, a, e, u, *_), _ = _build(model, settings, surface_kind, ProblemKind.TRACKING,
+                                                     graded=graded)
     duration = float(reference.time[-1] - reference.time[0])
     ocp.set_final_time(duration)
     time = reference.time - reference.time[0]
@@ -275,8 +301,8 @@ def split_belt_problem(model, settings: GaitSettings, graded: bool = False) -> G
 
 
 def _predictive(model, settings: GaitSettings, surface_kind: str, split: bool, graded: bool) -> GaitProblem:
-    ocp, structure, (q, qd, a, e, u, speed, passive) = _build(model, settings, surface_kind,
-                                                              ProblemKind.PREDICTIVE, split, graded)
+    ocp, structure, symbols, speed = _build(model, settings, surface_kind, ProblemKind.PREDICTIVE, split, graded)
+    q = symbols[0]
     lo, hi = (2 * t for t in settings.step_time_bounds) if split else settings.step_time_bounds
     ocp.set_final_time(lower=lo, upper=hi, guess=0.5 * (lo + hi))
     com_x = model.com_position(q)[0]
@@ -287,5 +313,5 @@ def _predictive(model, settings: GaitSettings, surface_kind: str, split: bool, g
     # speed * tf wherever the average-speed constraint holds; the latter stays positive at
     # every iterate, so the cost is smooth on the whole search space.
     distance = speed * ocp.tf
-    add_costs_per_distance(model, settings, ocp, (q, qd, a, e, u, passive), distance)
+    add_costs_per_distance(model, settings, ocp, symbols, distance)
     return _problem(settings, surface_kind, ProblemKind.PREDICTIVE, ocp, structure, split, graded)
