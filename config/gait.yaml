@@ -90,3 +90,8 @@ treadgait_gait:
       solve_frame: overground                          # tracking and starts are solved in this frame, the optimum moved into the
                                                        # requested one and polished there (one frame for both surfaces: one optimum)
     grf_threshold: 20.0                                # N, vertical GRF above which a foot is on the ground
+    conditional_switch_width: 0.05                     # rad (m): tanh ramp over which a conditional path point switches (models/
+                                                       # paths.py): muscle forces within 0.7 % of OpenSim in 200 random states at
+                                                       # 0.05, 1.1 % at 0.1. With anatomical bounds (hip to 47 deg, past the psoas
+                                                       # switch at 45) the warm 1.2 -> 1.3 m/s descent cycles at 0.05 (1653
+                                                       # iterations) and converges in 26 at 0.1 (2026-12-21)

@@ -9,6 +9,7 @@ import pytest
 from conftest import COARSE_INTERVALS, COARSE_SPEED
 from treadgait_ros.metrics.gait_cycle import ANGLES, curve_rmse
 from treadgait_ros.problems.gait_cycle import perturbed, reference_guess
+from treadgait_ros.planning import GaitService
 from treadgait_ros.problems.gait_prediction import GaitPredictor, to_surface
 from treadgait_ros.problems.gait_structure import gait_structure
 from treadgait_ros.models.naming import value_path
@@ -252,3 +253,20 @@ def test_a_guess_without_its_multipliers_descends_to_the_optimum_its_multipliers
     without = predictor.predict(surface, stripped)
     assert with_multipliers.measures["converged"] and without.measures["converged"]
     assert without.measures["objective"] == pytest.approx(with_multipliers.measures["objective"], rel=5e-3)
+
+
+def test_the_conditional_switch_width_is_the_models(coarse_gait):
+    """conditional_switch_width (config/gait.yaml) is the ramp the service's model is built
+    with and part of the model's name; a model of another width is refused by the predictor
+    with both values; a width that is not positive names itself."""
+    settings, model, _ = coarse_gait
+    wide = GaitService(settings.with_overrides(conditional_switch_width=0.1))
+    assert wide.model.switch_width == 0.1 and {w for *_, w in wide.model.conditional_switches()} == {0.1}
+    default = GaitService(settings, model=model)
+    assert wide.model_id == default.model_id + "+switch@0.1"
+    assert default.with_settings(conditional_switch_width=0.1).model.switch_width == 0.1
+    with pytest.raises(InputError, match=re.escape("ramp over 0.05, the settings' conditional_switch_width is 0.1")):
+        GaitPredictor(model, settings.with_overrides(conditional_switch_width=0.1))
+    params = default_parameters("gait.yaml", "treadgait_gait")
+    with pytest.raises(InputError, match=re.escape("conditional_switch_width must be positive, got 0.0")):
+        load_gait_settings({**params, "conditional_switch_width": 0.0})

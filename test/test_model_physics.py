@@ -6,7 +6,7 @@ import pytest
 
 from treadgait_ros.models import GAIT_MODEL, load_model
 from treadgait_ros.models.forward import simulate
-from treadgait_ros.models.paths import FAR_WIDTHS
+from treadgait_ros.models.paths import FAR_WIDTHS, SWITCH_WIDTH
 
 BLOCK = GAIT_MODEL.parents[1] / "block" / "block_on_belt.osim"
 
@@ -104,9 +104,14 @@ def test_belt_contact_is_ground_contact_seen_from_the_belt():
     assert float(force[1]) > 0 and float(force[0]) < 0
 
 
-def test_smoothing_error_small_and_confined_to_switches(gait):
+@pytest.mark.parametrize("width", [None, 0.1])
+def test_smoothing_error_small_and_confined_to_switches(gait, width):
     """Smoothed minus OpenSim's length, swept over each switching coordinate: at most half
-    the jump plus a little near a switch, negligible farther than FAR_WIDTHS widths."""
+    the jump plus a little near a switch, negligible farther than FAR_WIDTHS widths, for the
+    default ramp width and a wider one (config/gait.yaml conditional_switch_width)."""
+    if width is not None:
+        gait = load_model(GAIT_MODEL, switch_width=width)
+    assert {w for *_, w in gait.conditional_switches()} == {width or SWITCH_WIDTH}
     exact = gait.exact_muscle_tendon_lengths()
     q_base, _ = _state(gait, 5)
     switches = gait.conditional_switches()

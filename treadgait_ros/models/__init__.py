@@ -3,7 +3,7 @@
 Public API (SI units, angles in rad, OpenSim frames: ground y up, x forward, z to the right)::
 
     from treadgait_ros.models import load_model, ModelEdits
-    model = load_model(path, edits=None)          # -> Model; raises ModelError / InputError
+    model = load_model(path, edits=None, switch_width=paths.SWITCH_WIDTH)   # -> Model; raises ModelError / InputError
     GAIT_MODEL: Path of the bundled 2D_gait.osim (treadgait_ros/data/moco2d/)
     edits = ModelEdits(muscle_force_scale={"soleus_r": 0.5}, mass_scale=1.1,
                        compliant_tendons=("soleus_r", "soleus_l"))   # or ("all",)

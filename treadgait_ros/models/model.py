@@ -19,18 +19,24 @@ FUNCTION_OPTIONS = {"cse": True}
 GAIT_MODEL = Path(__file__).resolve().parents[1] / "data" / "moco2d" / "2D_gait.osim"
 
 
-def load_model(path: str | Path, edits: ModelEdits | None = None) -> Model:
-    """Read an .osim file, apply `edits`, and build its CasADi functions."""
+def load_model(path: str | Path, edits: ModelEdits | None = None,
+               switch_width: float = paths.SWITCH_WIDTH) -> Model:
+    """Read an .osim file, apply `edits`, and build its CasADi functions, conditional path
+    points ramped over switch_width [rad or m] (models/paths.py)."""
     spec = read_osim(path)
-    return Model(edits.apply(spec) if edits is not None else spec, edits or ModelEdits())
+    return Model(edits.apply(spec) if edits is not None else spec, edits or ModelEdits(), switch_width)
 
 
 class Model:
     """CasADi functions of one planar model (SX inside; call on numbers, SX or MX)."""
 
-    def __init__(self, spec: ModelSpec, edits: ModelEdits | None = None):
+    def __init__(self, spec: ModelSpec, edits: ModelEdits | None = None,
+                 switch_width: float = paths.SWITCH_WIDTH):
+        if not (np.isfinite(switch_width) and switch_width > 0):
+            raise InputError(f"conditional_switch_width must be positive, got {switch_width!r}")
         self.spec = spec
         self.edits = edits or ModelEdits()
+        self.switch_width = float(switch_width)   # rad or m: ramp of every conditional path point
         self.name = spec.name
         self.mb = mb = Multibody(spec)
         self.coordinate_names = list(mb.coordinate_names)
@@ -118,7 +124,7 @@ class Model:
                                    ["q"], ["energy"])
 
         # Muscles.
-        self.path_widths = [paths.switch_widths(mb, m.path) for m in spec.muscles]
+        self.path_widths = [paths.switch_widths(mb, m.path, self.switch_width) for m in spec.muscles]
         pairs = [paths.smoothed_path_expr(mb, m.path, w)
                  for m, w in zip(spec.muscles, self.path_widths)]
         lengths = ca.vertcat(*[pair[0] for pair in pairs]) if pairs else ca.SX(0, 1)

@@ -40,7 +40,7 @@ from treadgait_ros.models.multibody import Multibody
 from treadgait_ros.models.spec import PathPointSpec
 from treadgait_ros.models.splines import function_expr
 
-SWITCH_WIDTH = 0.05  # [rad or m] width W of every conditional point's ramp
+SWITCH_WIDTH = 0.05  # [rad or m] default width W of every conditional point's ramp (config/gait.yaml sets it)
 FAR_WIDTHS = 8.0  # "away from a switch": farther than this many ramp widths
 
 
@@ -115,8 +115,8 @@ def smoothed_path_expr(mb: Multibody, path: tuple[PathPointSpec, ...], widths) -
     return out[0], out[1]
 
 
-def switch_widths(mb: Multibody, path: tuple[PathPointSpec, ...]) -> list:
-    """Ramp widths (W_lo, W_hi) [rad or m] of each conditional path point: SWITCH_WIDTH, or
+def switch_widths(mb: Multibody, path: tuple[PathPointSpec, ...], width: float = SWITCH_WIDTH) -> list:
+    """Ramp widths (W_lo, W_hi) [rad or m] of each conditional path point: `width`, or
     None for an end at or beyond its coordinate's range (never reached inside it); None for
     points that are not conditional."""
     ranges = {c.name: c.range for c in mb.spec.coordinates}
@@ -127,5 +127,5 @@ def switch_widths(mb: Multibody, path: tuple[PathPointSpec, ...]) -> list:
             continue
         lo, hi = ranges[p.coordinate]
         inside = (p.active_range[0] > lo, p.active_range[1] < hi)
-        widths.append(tuple(SWITCH_WIDTH if keep else None for keep in inside))
+        widths.append(tuple(width if keep else None for keep in inside))
     return widths

@@ -26,6 +26,7 @@ from treadgait_ros.errors import InputError
 from treadgait_ros.io.atomic import write_atomic
 from treadgait_ros.io.solution_files import solution_from_dict, solution_to_dict
 from treadgait_ros.models import ModelEdits
+from treadgait_ros.models.paths import SWITCH_WIDTH
 from treadgait_ros.problems.gait_settings import GaitSettings
 from treadgait_ros.problems.surface import Surface, SurfaceKind
 
@@ -44,10 +45,13 @@ def file_digest(path: Path) -> str:
         raise InputError(f"cannot read {path} to key the solution cache: {err}") from None
 
 
-def model_id(model_file: Path, edits: ModelEdits | None = None) -> str:
-    """`<file stem>@<12 hex of its sha256>`, `+edits@<8 hex>` for edits other than none: names a
-    model by its file's name and content and its edits."""
+def model_id(model_file: Path, edits: ModelEdits | None = None, switch_width: float = SWITCH_WIDTH) -> str:
+    """`<file stem>@<12 hex of its sha256>`, `+switch@<width>` for a conditional-point ramp other
+    than the default, `+edits@<8 hex>` for edits other than none: names a model by its file's
+    name and content, its smoothing and its edits."""
     name = f"{Path(model_file).stem}@{file_digest(model_file)[:12]}"
+    if switch_width != SWITCH_WIDTH:
+        name += f"+switch@{switch_width:g}"
     if edits is None or edits == ModelEdits():
         return name
     text = json.dumps(edits.identity(), sort_keys=True)

@@ -76,8 +76,9 @@ class GaitService:
         """model: the loaded model of settings.model_file and edits (None: loaded here);
         predictor: one of that model whose settings differ from these in speed_limits at most."""
         self.settings, self.edits = settings, edits
-        self.model = model if model is not None else load_model(settings.model_file, edits)
-        self.model_id = model_id(settings.model_file, edits)
+        self.model = model if model is not None else load_model(settings.model_file, edits,
+                                                                 settings.conditional_switch_width)
+        self.model_id = model_id(settings.model_file, edits, settings.conditional_switch_width)
         self.cache_folder = cache_folder
         self.cache = SolutionCache(cache_folder, settings, edits) if cache_folder is not None else None
         self.predictor = predictor if predictor is not None else GaitPredictor(self.model, settings)
@@ -96,11 +97,13 @@ class GaitService:
 
     def with_settings(self, **overrides) -> GaitService:
         """A service with some settings changed (checked; InputError names a bad value). The
-        model is kept unless its file changes; a changed mesh gets problems and cache of its own."""
+        model is kept unless its file or its conditional_switch_width changes; a changed mesh gets
+        problems and cache of its own."""
         settings = self.settings.with_overrides(**overrides)
         if settings == self.settings:
             return self
-        if settings.model_file != self.settings.model_file:
+        if (settings.model_file, settings.conditional_switch_width) != \
+                (self.settings.model_file, self.settings.conditional_switch_width):
             return GaitService(settings, self.edits, self.cache_folder)
         same_problems = replace(settings, speed_limits=self.settings.speed_limits) == self.settings
         return GaitService(settings, self.edits, self.cache_folder, self.model,

@@ -15,7 +15,7 @@ import numpy as np
 
 from treadgait_ros.collocation import Solution, SolverOptions
 from treadgait_ros.io.sto import read_sto
-from treadgait_ros.errors import TreadgaitError
+from treadgait_ros.errors import InputError, TreadgaitError
 from treadgait_ros.metrics.asymmetry import fast_side, side_measures
 from treadgait_ros.metrics.gait import GAIT_MEASURES, StrideData, gait_measures
 from treadgait_ros.metrics.gait_cycle import ANGLES, curve_rmse
@@ -244,6 +244,10 @@ class GaitPredictor:
     every speed: only the first solve of each pays the build."""
 
     def __init__(self, model, settings: GaitSettings):
+        if model.switch_width != settings.conditional_switch_width:
+            raise InputError(f"the model's conditional path points ramp over {model.switch_width!r}, the settings' "
+                             f"conditional_switch_width is {settings.conditional_switch_width!r}: load the model "
+                             "with the settings' width (load_model(..., switch_width=...))")
         self.model, self.settings = model, settings
         self.structure = gait_structure(model)
         self.options = solver_options(settings)

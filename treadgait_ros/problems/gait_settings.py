@@ -47,6 +47,7 @@ class GaitSettings:
     bounds: dict
     speed_bound: float
     grf_threshold: float
+    conditional_switch_width: float   # rad or m: ramp of the model's conditional path points
     starts: tuple[str, ...]
     warm_starts: tuple[str, ...]
     split_start: str
@@ -79,7 +80,7 @@ class GaitSettings:
     def check(self) -> None:
         """InputError naming the first bad value."""
         check_intervals(self.intervals)
-        for name in ("tolerance", "constraint_tolerance"):
+        for name in ("tolerance", "constraint_tolerance", "conditional_switch_width"):
             v = getattr(self, name)
             if not (np.isfinite(v) and v > 0):
                 raise InputError(f"{name} must be positive, got {v!r}")
@@ -183,6 +184,7 @@ def load_gait_settings(params: dict | None = None) -> GaitSettings:
             bounds=bounds,
             speed_bound=float(params["speed_bound"]),
             grf_threshold=float(params["grf_threshold"]),
+            conditional_switch_width=float(params["conditional_switch_width"]),
             starts=tuple(params["strategy"]["starts"]),
             warm_starts=tuple(params["strategy"]["warm_starts"]),
             split_start=str(params["strategy"]["split_start"]),
