@@ -343,7 +343,9 @@ def test_a_ramp_to_an_uncached_gait_has_its_transition_solved_once_that_gait_is(
     cache = tmp_path / "cache"
     shutil.copytree(folder, cache)
     planner = start_planner(tmp_path, cache, warmup_speed=CACHED[0])
-    protocol = ramp_protocol(tmp_path, 1.15, 1.0, steady=2.0, after=4.0, delay=1.0)
+    # a planner acts on a ramp only after it has seen the stage before it: 4 s of that stage
+    # leave room for discovery on a loaded machine (2 s were not always enough)
+    protocol = ramp_protocol(tmp_path, 1.15, 1.0, steady=4.0, after=4.0, delay=1.0)
     try:
         assert protocol.wait(40.0) == 0, protocol.output()
         planner.wait_for_output("transition 1.000 -> 1.150 m/s over 1 s not ready", timeout=5.0)
