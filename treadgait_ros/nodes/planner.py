@@ -74,6 +74,7 @@ from treadgait_ros.nodes.lifecycle import close, create, quiet_shutdown
 from treadgait_ros.nodes.live import declare_live_view
 from treadgait_ros.nodes.qos import LATCHED, STREAM
 from treadgait_ros.planning import GaitPlayback, GaitService, SolveWorker, surface_key
+from treadgait_ros.planning.stage_ramp import stage_ramp
 from treadgait_ros.problems.gait_transition import SpeedRamp
 from treadgait_ros.problems.surface import Surface, SurfaceKind
 from treadgait_ros.settings import DATA_DIR
@@ -219,21 +220,17 @@ class PlannerNode(Node):
         self._retarget()
 
     def _protocol_status(self, msg: ProtocolStatus) -> None:
-        """A new stage that ramps the tied level belts away from the playing gait's speed: play
-        the cached transition, else say that the gaits swap and queue it for the next time."""
+        """A new stage that ramps the tied level belts away from the playing gait's speed
+        (planning.stage_ramp): play the cached transition, else say that the gaits swap and
+        queue it for the next time."""
         stage = (msg.stage_index, msg.repeat_index)
         if stage == self.stage:
             return
         first, self.stage = self.stage is None, stage
-        playing = self.playback.surface
-        if first or msg.state != ProtocolStatus.STATE_RUNNING or msg.ramp <= 0 or playing is None \
-                or playing.split or playing.grade_deg or msg.target_right_speed != msg.target_speed \
-                or msg.target_incline or abs(msg.target_speed - playing.speed) < 5e-4 or self.playback.in_transition:
+        ramp = stage_ramp(msg, msg.state == ProtocolStatus.STATE_RUNNING, first, self.playback.surface,
+                          self.playback.in_transition, self.service.settings.check_speed)
+        if ramp is None:
             return
-        try:
-            ramp = SpeedRamp(playing.speed, self.service.settings.check_speed(msg.target_speed), float(msg.ramp))
-        except InputError:
-            return   # the stage's command is refused (and logged) on its topic
         label = ramp.label
         end = self.service.cached(Surface(SurfaceKind.TREADMILL, ramp.end))
         transition = self.service.cached_transition(ramp) if end is not None else None

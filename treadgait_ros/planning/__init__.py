@@ -8,6 +8,7 @@
     worker = SolveWorker(service, on_plan, on_failure, on_progress)
     worker.start(); worker.request(surface, settle=0.5); worker.progress; worker.use(other); worker.stop()
     playback = GaitPlayback(model); playback.swap(plan, now); playback.sample(now) -> PlaybackSample
+    stage_ramp(status, running, first, playing, in_transition, check_speed) -> SpeedRamp | None
 
 Speeds are belt speeds in m/s (positive: belt moving posteriorly); solutions and outputs are in
 OpenSim ground axes, playback wrenches and message GRFs in ROS axes (REP 103, frame "treadmill").
