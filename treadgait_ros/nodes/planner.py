@@ -50,9 +50,9 @@ from builtin_interfaces.msg import Duration
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Point, TransformStamped, Vector3, Vector3Stamped, WrenchStamped
 from rcl_interfaces.msg import SetParametersResult
-from rclpy.callback_groups import ReentrantCallbackGroup
-from rclpy.executors import MultiThreadedExecutor
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.task import Future
 from sensor_msgs.msg import JointState
 from std_msgs.msg import ColorRGBA, Float64, String
 from tf2_msgs.msg import TFMessage
@@ -84,6 +84,7 @@ from treadgait_ros.visualization.urdf import BELT_JOINTS, ROOT
 
 LOG_EVERY = 25   # solver iterations between progress log lines
 RUNTIME = ("intervals", "tolerance", "speed_limits")   # parameters a running planner applies
+POLL_S = 0.05   # s between checks of a SolveGait call's wait for its solve
 
 
 def _seconds(value: float) -> Duration:
@@ -158,7 +159,7 @@ class PlannerNode(Node):
             self.create_subscription(Float64, topic, lambda msg, side=side: self._command(msg, (side,)), STREAM)
         self.create_subscription(Float64, INCLINE_TOPIC, self._incline, STREAM)
         self.create_subscription(ProtocolStatus, PROTOCOL_STATUS_TOPIC, self._protocol_status, STREAM)
-        self.create_service(SolveGait, SOLVE_SERVICE, self._solve, callback_group=ReentrantCallbackGroup())
+        self.create_service(SolveGait, SOLVE_SERVICE, self._solve)
         self.live = declare_live_view(self, False)   # serves what this node publishes (and the protocol's)
         self.create_timer(1.0 / playback_rate, self._play)
         self.create_timer(1.0 / status_rate, self._status)
@@ -300,8 +301,9 @@ class PlannerNode(Node):
             self.get_logger().info(f"warming up: solving {surface.belts_label} before any command")
             self.worker.request(surface, keep=True)
 
-    def _solve(self, request, response):
-        """SolveGait: the cached gait (use_cache), else a solve of its own (waits for it)."""
+    async def _solve(self, request, response):
+        """SolveGait: the cached gait (use_cache), else a solve of its own, awaited (the executor
+        plays and takes commands meanwhile: its one thread is never blocked)."""
         try:
             surface = self.service.surface(request.belt_speed)
         except InputError as err:
@@ -314,7 +316,7 @@ class PlannerNode(Node):
             with self._lock:
                 self._waiters.setdefault(surface_key(surface), []).append(waiter)
             self.worker.request(surface, keep=True)
-            if not waiter[0].wait(self.service_timeout):
+            if not await self._set_within(waiter[0], self.service_timeout):
                 response.success, response.message = False, f"no solution within {self.service_timeout:g} s"
                 return response
             outcome = waiter[1]
@@ -325,6 +327,20 @@ class PlannerNode(Node):
             response.message = f"{speed:.3f} m/s: " + ("from the cache" if outcome.from_cache else "solved")
             response.solution = self._solution_msg(outcome)
         return response
+
+    def _set_within(self, event: threading.Event, timeout: float) -> Future:
+        """A future done with True once `event` is set, with False after `timeout` s; checked by
+        a timer of this node's executor every POLL_S s."""
+        done, deadline = Future(), time.monotonic() + timeout
+
+        def check():
+            if event.is_set() or time.monotonic() >= deadline:
+                timer.cancel()
+                self.destroy_timer(timer)
+                done.set_result(event.is_set())
+
+        timer = self.create_timer(POLL_S, check)
+        return done
 
     # worker callbacks (solver thread) --------------------------------------------------------
     def _resolve(self, surface, outcome) -> None:
@@ -493,7 +509,9 @@ def main(args=None) -> int:
     node = create("planner", PlannerNode, args)
     if node is None:
         return 2
-    executor = MultiThreadedExecutor(num_threads=3)
+    # one thread: rclpy's MultiThreadedExecutor spent half its time in its own bookkeeping while a
+    # protocol streamed commands, and playback fell to 7-16 Hz (2026-12-21); nothing here blocks
+    executor = SingleThreadedExecutor()
     executor.add_node(node)
     try:
         with quiet_shutdown():
