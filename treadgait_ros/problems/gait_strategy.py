@@ -104,12 +104,8 @@ def near_start(options: SolverOptions, mu_init: float) -> SolverOptions:
     """Options that keep a start without multipliers that fit (another problem's optimum: of
     another mesh, model edit or layout, or the tied stride of a split-belt problem) near where
     it is: IPOPT's bound and slack pushes at 1e-9 (defaults 1e-2) and the first barrier
-    parameter at mu_init (config/gait.yaml, polish_mu_init). From the 1.2 m/s optimum without
-    its multipliers (50 intervals, 2026-12-21) to 1.3 / 1.8 / 0.7 m/s, IPOPT's defaults reached
-    0.0413 / 0.0584 / 0.0251 in 143 / 1539 / 90 iterations, mu_init 1e-7 alone 0.015565 /
-    0.034721 / 0.006393 in 29 / 60 / 29, these options 0.015564 / 0.033836 / 0.004365 in 34 /
-    100 / 53 (cold: 0.01536 / 0.032012 / 0.003973; with the multipliers: 25 / 147 / 119
-    iterations to the cold optima)."""
+    parameter at mu_init (config/gait.yaml, polish_mu_init; the measurements behind it are in
+    that file's warm_starts comment)."""
     return replace(options, extra={**options.extra, **NEAR_START, "mu_init": float(mu_init)})
 
 
