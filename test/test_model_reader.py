@@ -174,10 +174,32 @@ MARKERS = ('<MarkerSet name="markerset"><objects><Marker name="toe_marker"><sock
      "</ConstraintSet><BodySet", "WeldConstraint 'glue'"),
     ("<default_value>0.1</default_value>", "<locked>true</locked>", "locked"),
     ("<mass>62</mass>", "<mass>sixty</mass>", "sixty"),
+    ("<SmoothSphereHalfSpaceForce", "<SpringGeneralizedForce name='s'><coordinate>nowhere</coordinate>"
+     "</SpringGeneralizedForce><SmoothSphereHalfSpaceForce", "SpringGeneralizedForce 's'.*'nowhere' not found"),
+    ("<SmoothSphereHalfSpaceForce", "<SpringGeneralizedForce name='s'><coordinate>block_ty</coordinate>"
+     "<stifness>3</stifness></SpringGeneralizedForce><SmoothSphereHalfSpaceForce", "<stifness>"),
 ])
 def test_unsupported_elements_raise_model_error_naming_them(tmp_path, old, new, match):
     with pytest.raises(ModelError, match=match):
         read_osim(_variant(tmp_path, old, new))
+
+
+def test_spring_generalized_force_is_read(tmp_path):
+    """SpringGeneralizedForce: -stiffness (q - rest_length) - viscosity qd on its coordinate."""
+    path = _variant(tmp_path, "<SmoothSphereHalfSpaceForce",
+                    "<SpringGeneralizedForce name='s'><coordinate>block_ty</coordinate><stiffness>3</stiffness>"
+                    "<rest_length>0.1</rest_length><viscosity>2</viscosity></SpringGeneralizedForce>"
+                    "<SmoothSphereHalfSpaceForce")
+    model = load_model(path)
+    k = model.coordinate_names.index("block_ty")
+    q, qd = np.full(model.nq, 0.5), np.full(model.nq, -1.0)
+    tau = np.asarray(model.spring_generalized_forces(q, qd)).ravel()
+    assert tau[k] == pytest.approx(-3 * (0.5 - 0.1) + 2.0) and np.count_nonzero(tau) == 1
+    qdd = np.zeros(model.nq)
+    a, ft, u, vb = np.zeros(0), np.zeros(0), np.zeros(model.n_actuators), np.zeros(model.n_contacts)
+    with_spring = np.asarray(model.dynamics_residual(q, qd, qdd, a, ft, u, vb)).ravel()
+    without = np.asarray(load_model(BLOCK).dynamics_residual(q, qd, qdd, a, ft, u, vb)).ravel()
+    assert with_spring - without == pytest.approx(tau)
 
 
 def test_unsupported_path_elements(tmp_path, repo):

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from treadgait_ros.cli.main import main
-from treadgait_ros.models import GAIT_MODEL, ModelEdits, load_model
+from treadgait_ros.models import GAIT_MODEL, TOES_MODEL, ModelEdits, load_model
 from treadgait_ros.oracle.compare import compare, evaluate, load_settings, sample_states
 from treadgait_ros.oracle.runner import OracleError, opensim_python, run_opensim
 
@@ -129,6 +129,22 @@ def test_block_model_without_muscles_matches():
     for name in ("contact_force", "contact_torque", "contact_force_moving_belt"):
         assert report[name]["max_rel"] < 1e-6, name
     assert report["total_mass"]["max_abs"] < 1e-12
+
+
+def test_toes_model_matches_with_its_mtp_springs_and_toe_spheres():
+    model = load_model(TOES_MODEL)
+    report = compare(model, TOES_MODEL, 100, 3)["quantities"]
+    assert report["generalized_forces"]["count"] == 100 * 12
+    assert report["generalized_forces"]["max_rel"] < 1e-6
+    springs = report["spring_generalized_forces"]
+    assert springs["count"] == 100 * 12 and springs["max_abs"] < 1e-9
+    ours = evaluate(model, sample_states(model, 100, 3, load_settings()))["spring_generalized_forces"]
+    assert np.abs(ours).max() > 5.0   # N m: the springs work in the sampled states (25 N m/rad)
+    for name in ("contact_force", "contact_torque", "contact_force_moving_belt"):
+        assert report[name]["count"] == 100 * 6 * 3
+        assert report[name]["max_rel"] < 1e-6, name
+    assert report["muscle_force_far_from_switch"]["max_rel"] < 1e-6
+    assert report["com_position"]["max_abs"] < 1e-9
 
 
 def test_rotated_frames_moving_points_and_tilted_half_space_match(repo):

@@ -5,6 +5,7 @@ Public API (SI units, angles in rad, OpenSim frames: ground y up, x forward, z t
     from treadgait_ros.models import load_model, ModelEdits
     model = load_model(path, edits=None, switch_width=paths.SWITCH_WIDTH)   # -> Model; raises ModelError / InputError
     GAIT_MODEL: Path of the bundled 2D_gait.osim (treadgait_ros/data/moco2d/)
+    TOES_MODEL: Path of the bundled 2D_gait_toes.osim (treadgait_ros/data/moco2d_toes/)
     edits = ModelEdits(muscle_force_scale={"soleus_r": 0.5}, mass_scale=1.1,
                        compliant_tendons=("soleus_r", "soleus_l"))   # or ("all",)
     edits = ModelEdits.from_yaml(path)            # see config/model_edits_example.yaml
@@ -57,8 +58,10 @@ a vector puts the feet on belts of their own: split belts):
     model.rigid_normalized_tendon_forces(a, q, qd) -> (n_compliant,): the rigid tendon's ft
         (a guess)
     model.actuator_generalized_forces(u) -> (nq,)
+    model.spring_generalized_forces(q, qd) -> (nq,): the file's SpringGeneralizedForces,
+        -stiffness (q - rest_length) - viscosity qd on their coordinates
     model.dynamics_residual(q, qd, qdd, a, ft, u, belt_velocity) -> (nq,)
-        muscles + actuators + contacts - generalized_forces: zero when the motion is
+        muscles + actuators + contacts + springs - generalized_forces: zero when the motion is
         dynamically consistent (implicit dynamics).
     model.dynamics_residual_in(q, qd, qdd, a, ft, u, belt_velocity, gravity) -> (nq,)
         the same in a gravity field `gravity` (3,) [m/s^2, ground] of the call's (a grade's:
@@ -95,6 +98,6 @@ batch); `compare.compare(model, model_path, n, seed) -> {"states", "quantities"}
 `treadgait model-check` prints.
 """
 from treadgait_ros.models.edits import ModelEdits
-from treadgait_ros.models.model import GAIT_MODEL, Model, load_model
+from treadgait_ros.models.model import GAIT_MODEL, TOES_MODEL, Model, load_model
 
-__all__ = ["GAIT_MODEL", "Model", "ModelEdits", "load_model"]
+__all__ = ["GAIT_MODEL", "TOES_MODEL", "Model", "ModelEdits", "load_model"]

@@ -17,6 +17,8 @@ from treadgait_ros.models.spec import GROUND, ModelSpec
 FUNCTION_OPTIONS = {"cse": True}
 # The Moco 2D walking model bundled with the package (Apache-2.0, see its NOTICE).
 GAIT_MODEL = Path(__file__).resolve().parents[1] / "data" / "moco2d" / "2D_gait.osim"
+# The same with toes: pin mtp joints with springs, a toe sphere per foot (scripts/make_toes_model.py).
+TOES_MODEL = GAIT_MODEL.parents[1] / "moco2d_toes" / "2D_gait_toes.osim"
 
 
 def load_model(path: str | Path, edits: ModelEdits | None = None,
@@ -194,6 +196,14 @@ class Model:
         self.actuator_generalized_forces = fn("actuator_generalized_forces", [u], [tau_act],
                                               ["u"], ["tau"])
 
+        # Coordinate springs (SpringGeneralizedForce).
+        tau_spring = ca.SX.zeros(self.nq)
+        for s in spec.springs:
+            k = mb.coordinate_index(s.coordinate)
+            tau_spring[k] += -s.stiffness * (q[k] - s.rest_length) - s.viscosity * qd[k]
+        self.spring_generalized_forces = fn("spring_generalized_forces", [q, qd], [tau_spring],
+                                            ["q", "qd"], ["tau"])
+
         # Contacts.
         spheres = {s.name: s for s in spec.spheres}
         half_spaces = {h.name: h for h in spec.half_spaces}
@@ -218,11 +228,11 @@ class Model:
         self.contact_generalized_forces = fn("contact_generalized_forces", [q, qd, vb],
                                              [tau_contact], ["q", "qd", "belt_velocity"], ["tau"])
 
-        residual = tau_muscles + tau_act + tau_contact - tau
+        residual = tau_muscles + tau_act + tau_contact + tau_spring - tau
         self.dynamics_residual = fn("dynamics_residual", [q, qd, qdd, a, ft, u, vb], [residual],
                                     ["q", "qd", "qdd", "a", "ft", "u", "belt_velocity"], ["residual"])
         g = ca.SX.sym("gravity", 3)
-        graded = tau_muscles + tau_act + tau_contact - mb.inverse_dynamics_expr(g)
+        graded = tau_muscles + tau_act + tau_contact + tau_spring - mb.inverse_dynamics_expr(g)
         self.dynamics_residual_in = fn("dynamics_residual_in", [q, qd, qdd, a, ft, u, vb, g], [graded],
                                        ["q", "qd", "qdd", "a", "ft", "u", "belt_velocity", "gravity"],
                                        ["residual"])

@@ -17,6 +17,7 @@ from treadgait_ros.models.spec import (
     BodySpec,
     CoordinateActuatorSpec,
     CoordinateSpec,
+    CoordinateSpringSpec,
     FunctionSpec,
     HalfSpaceSpec,
     JointSpec,
@@ -203,13 +204,13 @@ class _Reader:
                 raise ModelError(f"Model: unsupported element <{tag}> "
                                  f"(the reader does not know it and will not ignore it)")
         joints = self._joints()
-        muscles, actuators, contacts = self._forces()
+        muscles, actuators, contacts, springs = self._forces()
         spheres, half_spaces = self._contact_geometry(contacts)
         return ModelSpec(
             name=self.model.get("name", Path(self.source).stem), source=self.source,
             gravity=tuple(gravity), bodies=tuple(self.bodies), joints=joints,
             muscles=muscles, actuators=actuators, spheres=spheres,
-            half_spaces=half_spaces, contacts=contacts)
+            half_spaces=half_spaces, contacts=contacts, springs=springs)
 
     @staticmethod
     def _units(elem: ET.Element, allowed: tuple[str, ...]) -> None:
@@ -349,7 +350,7 @@ class _Reader:
         return name
 
     def _forces(self):
-        muscles, actuators, contacts = [], [], []
+        muscles, actuators, contacts, springs = [], [], [], []
         for obj in self.forces:
             where = f"{obj.tag} '{obj.get('name', '')}'"
             if obj.tag == "DeGrooteFregly2016Muscle":
@@ -376,11 +377,17 @@ class _Reader:
                         "stiffness", "dissipation", "static_friction", "dynamic_friction",
                         "viscous_friction", "transition_velocity", "constant_contact_force",
                         "hertz_smoothing", "hunt_crossley_smoothing")}))
+            elif obj.tag == "SpringGeneralizedForce":
+                p = _Props(obj, {"coordinate", "stiffness", "rest_length", "viscosity", "appliesForce"})
+                p.require_true("appliesForce", True, "disabled forces")
+                springs.append(CoordinateSpringSpec(
+                    obj.get("name"), self._coordinate_name(p.text("coordinate"), where),
+                    p.float("stiffness", 0.0), p.float("rest_length", 0.0), p.float("viscosity", 0.0)))
             else:
                 raise ModelError(f"{where}: force type not supported (supported: "
                                  f"DeGrooteFregly2016Muscle, CoordinateActuator, "
-                                 f"SmoothSphereHalfSpaceForce)")
-        return tuple(muscles), tuple(actuators), tuple(contacts)
+                                 f"SmoothSphereHalfSpaceForce, SpringGeneralizedForce)")
+        return tuple(muscles), tuple(actuators), tuple(contacts), tuple(springs)
 
     def _muscle(self, obj: ET.Element) -> MuscleSpec:
         p = _Props(obj, {"min_control", "max_control", "GeometryPath", "optimal_force",

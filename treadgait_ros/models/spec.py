@@ -136,6 +136,19 @@ class CoordinateActuatorSpec:
 
 
 @dataclass(frozen=True)
+class CoordinateSpringSpec:
+    """OpenSim's SpringGeneralizedForce: generalized force -stiffness (q - rest_length) -
+    viscosity qd on `coordinate` [N m, stiffness N m/rad, viscosity N m s/rad; N, N/m, N s/m
+    for a translation]."""
+
+    name: str
+    coordinate: str
+    stiffness: float = 0.0
+    rest_length: float = 0.0
+    viscosity: float = 0.0
+
+
+@dataclass(frozen=True)
 class SphereSpec:
     """Contact sphere of `radius` [m], centre at `location` in `frame`."""
 
@@ -186,6 +199,7 @@ class ModelSpec:
     spheres: tuple[SphereSpec, ...] = ()
     half_spaces: tuple[HalfSpaceSpec, ...] = ()
     contacts: tuple[SmoothContactSpec, ...] = ()
+    springs: tuple[CoordinateSpringSpec, ...] = ()
 
     @property
     def coordinates(self) -> tuple[CoordinateSpec, ...]:

@@ -29,7 +29,7 @@ from treadgait_ros.models.paths import FAR_WIDTHS
 from treadgait_ros.oracle.runner import REPO, run_opensim
 
 SETTINGS_FILE = REPO / "config" / "model_check.yaml"
-QUANTITIES = ("generalized_forces", "muscle_tendon_length", "muscle_tendon_velocity",
+QUANTITIES = ("generalized_forces", "spring_generalized_forces", "muscle_tendon_length", "muscle_tendon_velocity",
               "moment_arm", "muscle_force", "activation_rate", "metabolic_rate", "contact_force",
               "contact_torque", "com_position", "com_velocity")
 MUSCLE_QUANTITIES = ("muscle_tendon_length", "muscle_tendon_velocity", "moment_arm",
@@ -105,6 +105,7 @@ def evaluate(model: Model, s: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     lm_norm = np.array(model.normalized_fiber_lengths.map(n)(q)).T
     lm_norm[:, cols] = np.array(model.compliant_fibers.map(n)(ft, dft, q, qd)[0]).T
     out = {"generalized_forces": np.array(model.generalized_forces.map(n)(q, qd, qdd)).T,
+           "spring_generalized_forces": np.array(model.spring_generalized_forces.map(n)(q, qd)).T,
            "muscle_tendon_length": np.array(model.muscle_tendon_lengths.map(n)(q)).T,
            "muscle_tendon_velocity": np.array(model.muscle_tendon_velocities.map(n)(q, qd)).T,
            "muscle_force": np.array(model.muscle_forces.map(n)(a, ft, q, qd)).T,

@@ -9,7 +9,8 @@ q, qd, qdd [rad, m, /s, /s^2], a (activations), e (excitations), and optionally
 contact_qd (speeds at which the contact forces are evaluated a second time).
 RESULT.npz holds one array per computed quantity (same orders; contacts in
 `settings["contact_names"]`), and `error` (a string) if something failed.
-Quantities: generalized_forces (gravity only, all forces off), muscle_tendon_length,
+Quantities: generalized_forces (gravity only, all forces off), spring_generalized_forces
+(those of the SpringGeneralizedForces: inverse dynamics with them alone on, less the above), muscle_tendon_length,
 muscle_tendon_velocity, moment_arm (N, muscles, coordinates), muscle_force (tendon force),
 activation_rate, metabolic_rate (W, Bhargava2004SmoothedMuscleMetabolics with use_smoothing;
 with it metabolic_parts: its activation, maintenance, shortening and work rates, N x muscles
@@ -146,22 +147,31 @@ def run(settings, arrays):
     out = {}
 
     # Inverse dynamics with every force component off (gravity stays: it is not a Force).
-    if wanted & {"generalized_forces", "inverse_dynamics_seconds"}:
-        id_state = osim.State(state)
-        for comp in model.getComponentsList():
-            force = osim.Force.safeDownCast(comp)
-            if force is not None:
-                force.setAppliesForce(id_state, False)
+    if wanted & {"generalized_forces", "spring_generalized_forces", "inverse_dynamics_seconds"}:
         solver = osim.InverseDynamicsSolver(model)
-        tau = np.zeros((n, nq))
-        for k in range(n):
-            _set_state(model, id_state, coords, q[k], qd[k])
-            udot = osim.Vector(state.getNU(), 0.0)
-            for i in range(nq):
-                udot.set(uidx[i], float(qdd[k, i]))
-            result = solver.solve(id_state, udot)
-            tau[k] = [result.get(uidx[i]) for i in range(nq)]
+
+        def inverse_dynamics(applying):
+            """(n, nq) generalized forces of the motion, the forces on whose class name `applying` holds."""
+            id_state = osim.State(state)
+            for comp in model.getComponentsList():
+                force = osim.Force.safeDownCast(comp)
+                if force is not None:
+                    force.setAppliesForce(id_state, applying(comp.getConcreteClassName()))
+            tau = np.zeros((n, nq))
+            for k in range(n):
+                _set_state(model, id_state, coords, q[k], qd[k])
+                udot = osim.Vector(state.getNU(), 0.0)
+                for i in range(nq):
+                    udot.set(uidx[i], float(qdd[k, i]))
+                result = solver.solve(id_state, udot)
+                tau[k] = [result.get(uidx[i]) for i in range(nq)]
+            return tau, id_state, udot
+
+        tau, id_state, udot = inverse_dynamics(lambda kind: False)
         out["generalized_forces"] = tau
+        if "spring_generalized_forces" in wanted:
+            # the SpringGeneralizedForces alone on: the inverse dynamics falls by their forces
+            out["spring_generalized_forces"] = tau - inverse_dynamics(lambda kind: kind == "SpringGeneralizedForce")[0]
         repeats = int(settings.get("timing_repeats", 0))
         if repeats:
             start = time.perf_counter()
