@@ -52,6 +52,13 @@ def test_an_unknown_key_names_itself_and_the_file(tmp_path, values, message):
         layered_parameters(path, *GAIT)
 
 
+@pytest.mark.parametrize("name", ["settings.bounds", "my.joints"])
+def test_a_file_named_like_a_free_mapping_still_refuses_unknown_keys(tmp_path, name):
+    path = _write(tmp_path / name, "treadgait_gait", {"intervalls": 30})
+    with pytest.raises(InputError, match=re.escape(f"{name}: unknown setting 'intervalls'")):
+        layered_parameters(path, *GAIT)
+
+
 def test_a_file_without_the_node_is_refused(tmp_path):
     path = _write(tmp_path / "mine.yaml", "treadgait_study", {"intervals": 30})
     with pytest.raises(InputError, match=re.escape("no 'treadgait_gait: ros__parameters:' section")):

@@ -56,15 +56,16 @@ def default_parameters(file_name: str, node: str) -> dict:
 FREE_MAPPINGS = ("bounds", "joints")   # keyed by a model's coordinates or joints: any key may be added
 
 
-def merged_parameters(base: dict, overrides: dict, where: str) -> dict:
+def merged_parameters(base: dict, overrides: dict, where: str, key_path: tuple[str, ...] = ()) -> dict:
     """base with overrides applied recursively; InputError naming a key that base lacks (but
-    under a mapping named in FREE_MAPPINGS)."""
+    under a mapping named in FREE_MAPPINGS), and `where` (a file) with the key's path."""
     out = copy.deepcopy(base)
     for key, value in overrides.items():
-        if key not in base and where.rsplit(".", 1)[-1] not in FREE_MAPPINGS:
-            raise InputError(f"{where}: unknown setting {key!r} (known: {', '.join(map(str, base))})")
+        if key not in base and (not key_path or key_path[-1] not in FREE_MAPPINGS):
+            at = ".".join((where, *key_path))
+            raise InputError(f"{at}: unknown setting {key!r} (known: {', '.join(map(str, base))})")
         if isinstance(value, dict) and isinstance(base.get(key), dict):
-            out[key] = merged_parameters(base[key], value, f"{where}.{key}")
+            out[key] = merged_parameters(base[key], value, where, (*key_path, key))
         else:
             out[key] = value
     return out
