@@ -7,6 +7,7 @@ import sys
 import numpy as np
 import pytest
 
+from treadgait_ros.cli.main import main
 from treadgait_ros.models import GAIT_MODEL, TOES_MODEL, load_model
 from treadgait_ros.io.sto import read_sto
 
@@ -82,3 +83,11 @@ def test_reference_holds_the_original_and_straight_toes():
         assert np.array_equal(toes.columns[label], values), label
     for side in "rl":
         assert not np.any(toes.columns[f"/jointset/mtp_{side}/mtp_angle_{side}/value"])
+
+
+def test_the_toes_model_with_the_welded_reference_is_a_clear_error(tmp_path, capsys):
+    argv = ["predict", "--belt-speed", "1.2", "--model", str(TOES_MODEL), "--intervals", "4", "--out", str(tmp_path / "out")]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert "lacks the column(s) '/jointset/mtp_l/mtp_angle_l/value', '/jointset/mtp_r/mtp_angle_r/value'" in err
+    assert "moco2d_toes/referenceCoordinates.sto" in err and not any((tmp_path / "out").glob("*"))

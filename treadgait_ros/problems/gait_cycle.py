@@ -9,11 +9,33 @@ import numpy as np
 
 from treadgait_ros.collocation import Solution
 from treadgait_ros.collocation.solution import der_name
+from treadgait_ros.errors import InputError
 from treadgait_ros.io.sto import StoTable
 from treadgait_ros.problems.gait_structure import GaitStructure
 from treadgait_ros.models.muscle import MAX_NORM_TENDON_FORCE
 from treadgait_ros.models.naming import (activation_path, control_path, coordinate_kinds, speed_path,
                                          tendon_force_path, tendon_force_rate_path, value_path)
+
+
+def reference_coordinates(model, reference: StoTable, structure: GaitStructure, *,
+                          treadmill: bool) -> dict[str, np.ndarray]:
+    """Every coordinate of the model in the reference motion [rad or m], by name: the forward
+    translation zeroed on a treadmill, starting at 0 overground. InputError naming the columns
+    the reference lacks."""
+    missing = [value_path(model, n) for n in model.coordinate_names if value_path(model, n) not in reference.columns]
+    if missing:
+        raise InputError(f"the reference motion lacks the column(s) {', '.join(map(repr, missing))} of the "
+                         f"model's coordinates: set reference_file to a motion of this model "
+                         f"(the toes model's: moco2d_toes/referenceCoordinates.sto)")
+    kinds, out = coordinate_kinds(model), {}
+    for name in model.coordinate_names:
+        values = np.asarray(reference.columns[value_path(model, name)], dtype=float)
+        if reference.in_degrees and kinds[name] == "rotational":
+            values = np.deg2rad(values)
+        if name == structure.forward_coordinate:
+            values = np.zeros_like(values) if treadmill else values - values[0]
+        out[name] = values
+    return out
 
 
 def reference_guess(model, reference: StoTable, structure: GaitStructure, *, treadmill: bool,
@@ -22,13 +44,7 @@ def reference_guess(model, reference: StoTable, structure: GaitStructure, *, tre
     activations and excitations, no lumbar torque; forward translation zeroed on a treadmill."""
     time = reference.time - reference.time[0]
     states, controls = {}, {}
-    kinds = coordinate_kinds(model)
-    for name in model.coordinate_names:
-        values = np.asarray(reference.columns[value_path(model, name)], dtype=float)
-        if reference.in_degrees and kinds[name] == "rotational":
-            values = np.deg2rad(values)
-        if name == structure.forward_coordinate:
-            values = np.zeros_like(values) if treadmill else values - values[0]
+    for name, values in reference_coordinates(model, reference, structure, treadmill=treadmill).items():
         states[value_path(model, name)] = values
         states[speed_path(model, name)] = np.gradient(values, time)
     for m in model.muscle_names:

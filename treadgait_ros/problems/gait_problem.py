@@ -37,6 +37,7 @@ import numpy as np
 from treadgait_ros.collocation import Method, NlpSolver, OptimalControlProblem, Solution, SolverOptions, Transcription
 from treadgait_ros.errors import InputError
 from treadgait_ros.io.sto import StoTable
+from treadgait_ros.problems.gait_cycle import reference_coordinates
 from treadgait_ros.problems.gait_settings import GaitSettings
 from treadgait_ros.problems.gait_structure import GaitStructure, check_bilateral_compliance, gait_structure
 from treadgait_ros.problems.surface import ProblemKind, Surface, SurfaceKind, graded_gravity
@@ -280,20 +281,9 @@ def tracking_problem(model, settings: GaitSettings, surface_kind: str, reference
     duration = float(reference.time[-1] - reference.time[0])
     ocp.set_final_time(duration)
     time = reference.time - reference.time[0]
-    errors = []
-    for i, name in enumerate(model.coordinate_names):
-        label = value_path(model, name)
-        if label not in reference.columns:
-            raise InputError(f"reference file lacks column {label!r}")
-        values = np.asarray(reference.columns[label], dtype=float)
-        if reference.in_degrees and coordinate_kinds(model)[name] == "rotational":
-            values = np.deg2rad(values)
-        if name == structure.forward_coordinate:
-            if surface_kind == SurfaceKind.TREADMILL:
-                values = np.zeros_like(values)
-            else:
-                values = values - values[0]
-        errors.append(q[i] - ocp.add_signal(time, values, f"reference {name}"))
+    coordinates = reference_coordinates(model, reference, structure, treadmill=surface_kind == SurfaceKind.TREADMILL)
+    errors = [q[i] - ocp.add_signal(time, coordinates[name], f"reference {name}")
+              for i, name in enumerate(model.coordinate_names)]
     ocp.add_integral_cost(settings.coordinate_weight * ca.sumsqr(ca.vertcat(*errors)), "tracking")
     ocp.add_integral_cost(settings.activation_weight * ca.sumsqr(a), "activations")
     ocp.add_integral_cost(settings.lumbar_weight * ca.sumsqr(u), "lumbar")
