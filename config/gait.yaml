@@ -103,6 +103,11 @@ treadgait_gait:
                                                        # 50 intervals: one step 0.0091, the fast foot barely landing; two 0.0039)
       solve_frame: overground                          # tracking and starts are solved in this frame, the optimum moved into the
                                                        # requested one and polished there (one frame for both surfaces: one optimum)
+      convexified_costs: [metabolic_energy, trunk_stability]   # terms whose second derivative enters IPOPT's Hessian
+                                                       # projected onto the PSD matrices at each point (first-order optimality
+                                                       # unchanged). config/human_like_gait.yaml, 50 intervals, 2026-12-21: 1.2 m/s
+                                                       # cold 0.2072 in 372 iterations (exact: 0.2297 in 437); warm 1.2 -> 1.3
+                                                       # in one level 0.2213 in 267 (exact 0.2489 in 184). No effect at weight 0
     grf_threshold: 20.0                                # N, vertical GRF above which a foot is on the ground
     conditional_switch_width: 0.05                     # rad (m): tanh ramp over which a conditional path point switches (models/
                                                        # paths.py): muscle forces within 0.7 % of OpenSim in 200 random states at

@@ -301,3 +301,56 @@ def test_signal_equals_its_interpolation_in_the_expression(free_time):
     assert results[0].iterations == results[1].iterations
     assert results[0].objective == pytest.approx(results[1].objective, rel=1e-12, abs=1e-12)
     np.testing.assert_allclose(results[0]["x"], results[1]["x"], rtol=0, atol=1e-10)
+
+
+def bumpy_problem(convexified: bool, convex_integrand: bool = False):
+    """The coupled problem's dynamics with an integral cost that is nonconvex in x (cos 3x),
+    free final time, or convex (x^2 + u^2) over a fixed time (a free one scales the integrand
+    by tf: a bilinear term, indefinite), its Hessian convexified or exact."""
+    ocp = OptimalControlProblem("bumpy")
+    x, v = ca.vertsplit(ocp.add_states(["x", "v"], -5, 5, initial=[0.0, 0.0], final=[1.0, 0.0]))
+    u = ocp.add_controls(["u"], -20, 20)
+    if convex_integrand:
+        ocp.set_final_time(1.0)
+    else:
+        ocp.set_final_time(lower=0.5, upper=3.0, guess=1.0)
+    ocp.set_der(x, v)
+    ocp.add_implicit_dynamics(ocp.der(v) - u + 0.1 * ca.sin(x))
+    integrand = x ** 2 + u ** 2 if convex_integrand else ca.cos(3 * x) * (1 + u ** 2) + u ** 2
+    ocp.add_cost(ocp.integral(integrand, "bumpy", convexified=convexified) / ocp.tf, "bumpy")
+    ocp.add_integral_cost(0.1 * v ** 2, "plain")
+    return ocp
+
+
+def _full(H):
+    H = np.asarray(ca.densify(H))
+    return np.triu(H) + np.triu(H, 1).T
+
+
+@pytest.mark.parametrize("convex_integrand", [False, True])
+def test_a_convexified_hessian_adds_a_psd_matrix_and_changes_nothing_else(convex_integrand):
+    """Convexified minus exact Hessian of the Lagrangian is PSD at random points and
+    multipliers (nonzero where the integrand bends the wrong way, zero where it is convex);
+    the constraints, their Jacobian and the objective's gradient are the exact problem's."""
+    exact = Transcription(bumpy_problem(False, convex_integrand), Method("radau", 4)).nlp
+    convex = Transcription(bumpy_problem(True, convex_integrand), Method("radau", 4)).nlp
+    rng = np.random.default_rng(7)
+    largest = 0.0
+    for _ in range(5):
+        w0, lam, sigma = 2 * rng.standard_normal(exact.nw), rng.standard_normal(exact.ng), 0.5 + rng.random()
+        D = _full(convex.hess_lag(w0, [], sigma, lam)) - _full(exact.hess_lag(w0, [], sigma, lam))
+        w = np.linalg.eigvalsh(D)
+        assert w.min() > -1e-9 * max(1.0, np.abs(w).max())
+        largest = max(largest, w.max())
+        for a, b in zip(convex.jac_g(w0, []), exact.jac_g(w0, [])):
+            np.testing.assert_array_equal(ca.densify(a), ca.densify(b))
+        for a, b in zip(convex.grad_f(w0, []), exact.grad_f(w0, [])):
+            np.testing.assert_array_equal(a, b)
+    assert (largest < 1e-9) if convex_integrand else (largest > 1.0)
+
+
+def test_a_convexified_solve_reaches_the_exact_problems_optimum():
+    exact = require_success(solve(bumpy_problem(False), Method("radau", 8)))
+    convex = require_success(solve(bumpy_problem(True), Method("radau", 8)))
+    assert convex.objective == pytest.approx(exact.objective, rel=1e-7)
+    np.testing.assert_allclose(convex.states["x"], exact.states["x"], atol=1e-5)

@@ -83,3 +83,10 @@ def test_the_human_like_settings_change_bounds_costs_trunk_limits_and_ramps(tmp_
     assert settings.bounds["lumbar"] == default.bounds["lumbar"]
     assert settings.cost_weights == {**default.cost_weights, "metabolic_energy": 0.1, "trunk_stability": 1.0}
     assert settings.trunk_limits == pytest.approx((0.25 * 9.80665, 0.25 * 9.80665))
+
+
+@pytest.mark.parametrize("value", [["metabolic"], "metabolic_energy"])
+def test_convexified_costs_must_name_cost_terms(tmp_path, value):
+    path = _write(tmp_path / "mine.yaml", "treadgait_gait", {"strategy": {"convexified_costs": value}})
+    with pytest.raises(InputError, match=re.escape("strategy.convexified_costs must list cost terms (effort, ")):
+        load_gait_settings(layered_parameters(path, *GAIT))

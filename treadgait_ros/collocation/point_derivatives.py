@@ -23,9 +23,10 @@ import casadi as ca
 import numpy as np
 
 CACHE_ENV = "TREADGAIT_FUNCTION_CACHE"
-FUNCTIONS = ("point_jac", "point_hess", "point_integrand_jac", "point_integrand_vjp", "boundary_first",
-             "boundary_second")
-SPARSITIES = ("jac", "hess", "integrand_jac", "boundary_jac", "boundary_hess")   # (rows, cols) each
+FUNCTIONS = ("point_jac", "point_hess", "point_integrand_jac", "point_integrand_vjp", "point_convexified_hess",
+             "boundary_first", "boundary_second")
+# (rows, cols) each; convexified_support: the point variables the convexified rows read (rows = cols)
+SPARSITIES = ("jac", "hess", "integrand_jac", "boundary_jac", "boundary_hess", "convexified_support")
 
 
 @dataclass
@@ -52,8 +53,11 @@ def _triplet(expr: ca.SX) -> tuple[np.ndarray, np.ndarray]:
     return np.asarray(rows, np.int64), np.asarray(cols, np.int64)
 
 
-def build(point: ca.Function, boundary: ca.Function, integrand_rows: np.ndarray) -> PointDerivatives:
-    """Differentiate point(z, c) and boundary(z_b, I) (see collocation.separable)."""
+def build(point: ca.Function, boundary: ca.Function, integrand_rows: np.ndarray,
+          convexified_rows: np.ndarray = ()) -> PointDerivatives:
+    """Differentiate point(z, c) and boundary(z_b, I) (see collocation.separable);
+    point_convexified_hess(z, c): the dense Hessians of the convexified rows of y over the
+    variables they read, side by side (ns x ns * rows)."""
     ny = point.size1_out(0)
     z = ca.SX.sym("z", point.size1_in(0))
     c = ca.SX.sym("c", point.size1_in(1))
@@ -84,16 +88,24 @@ def build(point: ca.Function, boundary: ca.Function, integrand_rows: np.ndarray)
     f["point_integrand_jac"] = ca.Function("point_integrand_jac", [z, c], [_nonzeros(qjac)], opts)
     muq = ca.SX.sym("muq", yq.numel())
     f["point_integrand_vjp"] = ca.Function("point_integrand_vjp", [z, c, muq], [ca.jtimes(yq, z, muq, True)], opts)
+    rows = np.asarray(convexified_rows, np.int64).tolist()
+    support = sorted(set(_triplet(ca.jacobian(y[rows], z))[1].tolist())) if rows else []
+    blocks = [ca.densify(ca.hessian(y[r], z)[0][support, support]) for r in rows]
+    f["point_convexified_hess"] = ca.Function("point_convexified_hess", [z, c],
+                                              [ca.horzcat(*blocks) if blocks else ca.SX(0, 0)], opts)
     sparsity = {"jac": _triplet(jac), "hess": _triplet(hess), "integrand_jac": _triplet(qjac),
-                "boundary_jac": _triplet(jb), "boundary_hess": _triplet(hb)}
+                "boundary_jac": _triplet(jb), "boundary_hess": _triplet(hb),
+                "convexified_support": (np.asarray(support, np.int64),) * 2}
     return PointDerivatives(f, sparsity)
 
 
-def cache_key(point: ca.Function, boundary: ca.Function, integrand_rows: np.ndarray) -> str:
+def cache_key(point: ca.Function, boundary: ca.Function, integrand_rows: np.ndarray,
+              convexified_rows: np.ndarray = ()) -> str:
     """Hex key of everything the derivatives depend on."""
     digest = hashlib.sha256()
     for part in (ca.__version__, Path(__file__).read_text(encoding="utf-8"), point.serialize(), boundary.serialize(),
-                 np.asarray(integrand_rows, np.int64).tobytes().hex()):
+                 np.asarray(integrand_rows, np.int64).tobytes().hex(),
+                 np.asarray(convexified_rows, np.int64).tobytes().hex()):
         digest.update(part.encode("utf-8"))
         digest.update(b"\0")
     return digest.hexdigest()[:32]
@@ -138,18 +150,19 @@ def _store(folder: Path, key: str, derivatives: PointDerivatives, point: ca.Func
     return True
 
 
-def point_derivatives(point: ca.Function, boundary: ca.Function, integrand_rows: np.ndarray) -> PointDerivatives:
+def point_derivatives(point: ca.Function, boundary: ca.Function, integrand_rows: np.ndarray,
+                      convexified_rows: np.ndarray = ()) -> PointDerivatives:
     """The derivatives, from the cache when it holds them, else built (and stored)."""
     folder = cache_folder()
     if folder is None:
-        return build(point, boundary, integrand_rows)
-    entry = folder / cache_key(point, boundary, integrand_rows)
+        return build(point, boundary, integrand_rows, convexified_rows)
+    entry = folder / cache_key(point, boundary, integrand_rows, convexified_rows)
     if entry.is_dir():
         cached = _load(entry)
         if cached is not None:
             return cached
         shutil.rmtree(entry, ignore_errors=True)   # unreadable: built again below
-    derivatives = build(point, boundary, integrand_rows)
+    derivatives = build(point, boundary, integrand_rows, convexified_rows)
     if _store(folder, entry.name, derivatives, point):
         derivatives.entry = entry
     return derivatives

@@ -69,6 +69,7 @@ class _Integral:
     symbol: ca.SX
     integrand: ca.SX
     name: str
+    convexified: bool = False
 
 
 @dataclass
@@ -299,18 +300,25 @@ class OptimalControlProblem:
             raise InputError(f"cost {name!r} must be scalar, got {expr.numel()} elements")
         self.costs.append((expr, name))
 
-    def add_integral_cost(self, integrand, name: str = "integral") -> None:
-        """Add the integral over [0, tf] of a path expression to the objective."""
-        self.add_cost(self.integral(integrand, name), name)
+    def add_integral_cost(self, integrand, name: str = "integral", convexified: bool = False) -> None:
+        """Add the integral over [0, tf] of a path expression to the objective (convexified:
+        see integral)."""
+        self.add_cost(self.integral(integrand, name, convexified), name)
 
     # ---- boundary and integral symbols ---------------------------------------------------------
-    def integral(self, integrand, name: str = "integral") -> ca.SX:
-        """A symbol standing for the integral of integrand (path expression) over [0, tf]."""
+    def integral(self, integrand, name: str = "integral", convexified: bool = False) -> ca.SX:
+        """A symbol standing for the integral of integrand (path expression) over [0, tf].
+        convexified: the NLP's Hessian of the Lagrangian takes the integrand's second
+        derivative at each point projected onto the positive semidefinite matrices (summed
+        with the other convexified integrands' there, over the variables they read: with a free
+        final time tf times the integrand, tf among them; collocation.separable), which keeps a
+        nonconvex cost from making IPOPT regularize every iteration. First-order optimality,
+        and so every converged optimum, is the exact problem's."""
         integrand = ca.SX(integrand) if not isinstance(integrand, ca.SX) else integrand
         if integrand.numel() != 1:
             raise InputError(f"integral {name!r}: integrand must be scalar")
         sym = ca.SX.sym(f"int_{name}_{len(self._integrals)}")
-        self._integrals.append(_Integral(sym, integrand, name))
+        self._integrals.append(_Integral(sym, integrand, name, bool(convexified)))
         return sym
 
     def _endpoint(self, which: int) -> tuple[list[ca.SX], list[ca.SX]]:

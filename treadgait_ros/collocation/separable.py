@@ -26,6 +26,7 @@ import scipy.sparse as sp
 
 from treadgait_ros.collocation.compiled_functions import compiled
 from treadgait_ros.collocation.point_derivatives import point_derivatives
+from treadgait_ros.collocation.psd_projection import PositivePart
 
 
 def default_threads() -> int:
@@ -96,8 +97,10 @@ class SeparableNLP:
     """
 
     def __init__(self, nw: int, point: ca.Function, Z: np.ndarray, consts: np.ndarray,
-                 boundary: ca.Function, zb: np.ndarray, C_w, C_y, C_b, Q, threads: int = 1):
+                 boundary: ca.Function, zb: np.ndarray, C_w, C_y, C_b, Q, threads: int = 1,
+                 convexified_rows=()):
         self.nw, self.n = nw, Z.shape[1]
+        self.convexified_rows = np.asarray(convexified_rows, np.int64)
         Z, zb = np.asarray(Z, dtype=np.int64), np.asarray(zb, dtype=np.int64)
         ny, ngb, nI = point.size1_out(0), boundary.size1_out(0), boundary.size1_in(1)
         self.ng = ng = max(m.shape[0] for m in (C_w, C_y, C_b) if m is not None)
@@ -107,7 +110,7 @@ class SeparableNLP:
         # Derivatives of one point and of the boundary (built once, kept on disk)
         self.boundary = boundary
         self.integrand_rows = np.unique(Q.tocoo().col % ny) if Q.nnz else np.zeros(0, np.int64)
-        derived = point_derivatives(point, boundary, self.integrand_rows)
+        derived = point_derivatives(point, boundary, self.integrand_rows, self.convexified_rows)
         self.derivatives_from_cache, self.entry = derived.from_cache, derived.entry
         f = {"point": point, **derived.functions}
         library, self.evaluation = compiled(derived.entry, f)
@@ -116,6 +119,8 @@ class SeparableNLP:
         self.point_jac, self.point_hess = f["point_jac"], f["point_hess"]
         self.boundary_first, self.boundary_second = f["boundary_first"], f["boundary_second"]
         self.point_integrand_jac, self.point_integrand_vjp = f["point_integrand_jac"], f["point_integrand_vjp"]
+        self.point_convexified_hess = f["point_convexified_hess"]
+        self.convexified_support = derived.sparsity["convexified_support"][0]
 
         # Where each nonzero lands.
         n = self.n
@@ -203,8 +208,15 @@ class SeparableNLP:
         if self.n_integrals:
             mu = mu + ca.mtimes(_dm(self.Q.T), lag_I)
         mu = ca.reshape(mu, self.point.size1_out(0), self.n)
+        if self.convexified_rows.size:   # their second derivatives come PSD-projected below
+            mu_convexified = mu[self.convexified_rows.tolist(), :]
+            keep = np.ones(self.point.size1_out(0))
+            keep[self.convexified_rows] = 0.0
+            mu = ca.mtimes(ca.diag(ca.DM(keep)), mu)
         H = ca.vec(self._map(self.point_hess)(Zw, C, mu))
         hess = ca.sparsity_cast(ca.mtimes(_dm(self.hess_map), ca.vertcat(H, hb)), self.hess_sparsity)
+        if self.convexified_rows.size:
+            hess = hess + self._convexified_hessian(Zw, C, mu_convexified)
         if self.n_integrals:
             # second-order terms of the boundary through the integrals
             QJ = ca.sparsity_cast(ca.mtimes(_dm(self.qj_integrand_map),
@@ -214,6 +226,20 @@ class SeparableNLP:
             hess = hess + ca.triu(cross + cross.T + ca.mtimes(QJ.T, ca.mtimes(h_II, QJ)))
         self.hess_lag = ca.Function("nlp_hess_l", [w, p, lam_f, lam_g], [hess],
                                     ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"])
+
+    def _convexified_hessian(self, Zw: ca.MX, C: ca.DM, mu: ca.MX) -> ca.MX:
+        """The convexified rows' part of the Hessian of the Lagrangian (upper triangle, nw x nw):
+        at each point the PSD part of sum_r mu_r H_r over the variables they read."""
+        ns, nr, n = self.convexified_support.size, self.convexified_rows.size, self.n
+        self._positive_part = PositivePart("convexified_hessian", ns, nr, n)   # kept: CasADi holds no reference
+        blocks = self._positive_part(self._map(self.point_convexified_hess)(Zw, C), mu)   # (ns, ns * n)
+        i, j = np.triu_indices(ns)
+        a, b = self.Z[self.convexified_support[i], :], self.Z[self.convexified_support[j], :]   # (m, n)
+        ids = (np.arange(n)[:, None] * ns + j[None, :]) * ns + i[None, :]   # vec(blocks) index of (i, j) at k
+        sparsity, K, _ = _assemble((self.nw, self.nw), ns * ns * n,
+                                   [(np.minimum(a, b).T.ravel(), np.maximum(a, b).T.ravel(), ids.ravel(),
+                                     np.ones(ids.size))])
+        return ca.sparsity_cast(ca.mtimes(_dm(K), ca.vec(blocks)), sparsity)
 
     def solver_options(self) -> dict:
         """nlpsol options that hand IPOPT these derivative functions."""

@@ -310,11 +310,12 @@ class Transcription:
         consts = self.tau[None, :]
         if ocp.signals and not ocp.free_final_time:
             consts = np.vstack([consts, self._signal_values(ocp.tf_bounds[0] * self.tau)])
+        convexified = [nx + nres + npath + j for j, integral in enumerate(ocp.integrals) if integral.convexified]
         self.nlp = SeparableNLP(nw, phi, Z, consts, beta, zb,
                                 matrix(rows_w, cols_w, vals_w, nw),
                                 matrix(rows_y, cols_y, vals_y, ny * n),
                                 matrix(rows_b, cols_b, [], ngb) if ngb else None,
-                                Q, threads=self.threads)
+                                Q, threads=self.threads, convexified_rows=convexified)
         self.w, self.g, self.objective = self.nlp.w, self.nlp.g, self.nlp.f
         self.cost_terms = self.nlp.cost_terms
         self.lbg = np.concatenate(lbg) if lbg else np.zeros(0)

@@ -219,7 +219,7 @@ def add_costs_per_distance(model, settings: GaitSettings, ocp: OptimalControlPro
              "trunk_stability": lambda: trunk_acceleration_excess(model, settings, q, qd, ocp.der(qd))}
     for term, weight in settings.cost_weights.items():
         if weight:
-            integral = ocp.integral(terms[term](), term)
+            integral = ocp.integral(terms[term](), term, convexified=term in settings.convexified_costs)
             ocp.add_cost((integral if weight == 1.0 else weight * integral) / distance, f"{term} per distance")
 
 

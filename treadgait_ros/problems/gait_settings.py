@@ -66,6 +66,7 @@ class GaitSettings:
     transition_mu_init: float   # IPOPT's first barrier parameter of a transition's descent
     perturbation_deg: float
     cost_weights: dict
+    convexified_costs: tuple[str, ...]   # cost terms whose Hessian is PSD-projected (OptimalControlProblem.integral)
     passive_torques: bool       # add the passive joint torques to the dynamics
     passive_damping: float      # N m s/rad
     passive_joints: dict        # joint -> PassiveJoint
@@ -128,6 +129,9 @@ class GaitSettings:
                 raise InputError(f"cost: unknown term {term!r}; known: {', '.join(COST_TERMS)}")
             if not (np.isfinite(weight) and weight >= 0):
                 raise InputError(f"cost.{term} must be a non-negative weight, got {weight!r}")
+        if isinstance(self.convexified_costs, str) or any(t not in COST_TERMS for t in self.convexified_costs):
+            raise InputError(f"strategy.convexified_costs must list cost terms ({', '.join(COST_TERMS)}), "
+                             f"got {self.convexified_costs!r}")
         if not any(self.cost_weights.values()):
             raise InputError(f"cost: at least one weight must be positive, got {self.cost_weights}")
         if not (np.isfinite(self.passive_damping) and self.passive_damping >= 0):
@@ -163,6 +167,11 @@ def _within(value, what: str, unit: str, limits) -> float:
     if not np.isfinite(v) or not lo <= v <= hi:
         raise InputError(f"{what} {value!r} {unit} is outside the admissible range [{lo}, {hi}] {unit}")
     return v
+
+
+def _names(value):
+    """A list of names as a tuple; anything else as it is, for check() to name."""
+    return tuple(value) if isinstance(value, (list, tuple)) else value
 
 
 def _resolve(path: str) -> Path:
@@ -213,6 +222,7 @@ def load_gait_settings(params: dict | None = None) -> GaitSettings:
             refine_mu_init=float(params["strategy"]["refine_mu_init"]),
             warm_coarse_intervals=params["strategy"]["warm_coarse_intervals"],   # checked: an integer
             transition_mu_init=float(params["strategy"]["transition_mu_init"]),
+            convexified_costs=_names(params["strategy"]["convexified_costs"]),
             perturbation_deg=float(params["strategy"]["perturbation_deg"]),
             cost_weights={str(k): float(v) for k, v in params["cost"].items()},
             passive_torques=bool(params["passive_torques"]["enabled"]),
