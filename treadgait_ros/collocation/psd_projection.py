@@ -36,13 +36,18 @@ class PositivePart(ca.Callback):
         """Dense (ns, ns * n)."""
         return ca.Sparsity.dense(self.ns, self.ns * self.n)
 
-    def eval(self, arg):
-        """Blocks and multipliers to the PSD parts (see the class docstring)."""
+    def has_eval_buffer(self):
+        """Evaluated on CasADi's buffers (copy-free): a DM's conversion to numpy goes element by element."""
+        return True
+
+    def eval_buffer(self, arg, res):
+        """Blocks and multipliers to the PSD parts (see the class docstring); buffers are column-major."""
         ns, nr, n = self.ns, self.nr, self.n
-        blocks = np.asarray(arg[0]).reshape(ns, n, nr, ns).transpose(1, 2, 0, 3)   # (n, nr, ns, ns)
-        weighted = np.einsum("kr,krij->kij", np.asarray(arg[1]).T, blocks)
-        out = positive_part(weighted)
-        return [out.transpose(1, 0, 2).reshape(ns, n * ns)]
+        blocks = np.frombuffer(arg[0], dtype=np.float64).reshape(n, nr, ns, ns)   # [k, r, column j, row i]
+        mu = np.frombuffer(arg[1], dtype=np.float64).reshape(n, nr)
+        weighted = np.einsum("kr,krji->kij", mu, blocks)
+        np.frombuffer(res[0], dtype=np.float64)[:] = positive_part(weighted).transpose(0, 2, 1).ravel()
+        return 0
 
 
 def positive_part(matrices: np.ndarray) -> np.ndarray:
