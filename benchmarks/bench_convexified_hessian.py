@@ -19,10 +19,17 @@ import time
 from treadgait_ros.planning import GaitService
 
 
+def progress(stage: str, info) -> None:
+    """Every 50th IPOPT iteration of a stage, on stdout."""
+    if info.iteration % 50 == 0:
+        print(f"  [{stage}] iteration {info.iteration:5d} objective {info.objective:.5e} "
+              f"infeasibility {info.infeasibility:.1e} {info.elapsed_s:7.1f} s", flush=True)
+
+
 def timed(service: GaitService, speed: float, guess=None):
     """(result, wall s) of one prediction on the treadmill."""
     start = time.perf_counter()
-    result = service.predict(service.surface(speed), guess)
+    result = service.predict(service.surface(speed), guess, progress)
     return result, time.perf_counter() - start
 
 
