@@ -105,9 +105,10 @@ treadgait_gait:
                                                        # requested one and polished there (one frame for both surfaces: one optimum)
       convexified_costs: [metabolic_energy, trunk_stability]   # terms whose second derivative enters IPOPT's Hessian
                                                        # projected onto the PSD matrices at each point (first-order optimality
-                                                       # unchanged). config/human_like_gait.yaml, 50 intervals, 2026-12-21: 1.2 m/s
-                                                       # cold 0.2072 in 372 iterations (exact: 0.2297 in 437); warm 1.2 -> 1.3
-                                                       # in one level 0.2213 in 267 (exact 0.2489 in 184). No effect at weight 0
+                                                       # unchanged). config/human_like_gait.yaml, 50 intervals, 2026-12-21, cold
+                                                       # at 0.7 / 1.2 / 1.326 / 1.8 m/s: 0.1795 / 0.2071 / 0.2243 / 0.3099 in 660 /
+                                                       # 721 / 477 / 1848 iterations (exact: 0.1915 / 0.2297 / 0.2475 / 0.3571 in
+                                                       # 1057 / 437 / 452 / 577). No effect at weight 0 (the default's)
     grf_threshold: 20.0                                # N, vertical GRF above which a foot is on the ground
     conditional_switch_width: 0.05                     # rad (m): tanh ramp over which a conditional path point switches (models/
                                                        # paths.py): muscle forces within 0.7 % of OpenSim in 200 random states at

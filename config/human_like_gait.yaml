@@ -2,11 +2,14 @@
 # walking data"): laid over config/gait.yaml, so this file holds only what it changes.
 #   treadgait validate --config config/human_like_gait.yaml --out DIR
 #   treadgait predict --belt-speed 1.2 --config config/human_like_gait.yaml --out DIR
-# 2026-12-21, `treadgait validate`, 50 intervals, treadmill: 42 of 52 measures within the bundled
-# human ranges (config/gait.yaml: 38), 9 of 13 speed trends the human way (6), RMSE to the reference
-# motion hip / knee / ankle 6.5 / 4.5 / 3.8 deg (4.4 / 6.8 / 7.1), first vertical GRF peak 1.26 BW at
-# 1.2 m/s (1.56). Its solves take longer: 437-1057 IPOPT iterations cold (270-310), and 184 in one
-# level, 76 + 130 in two, warm from 1.2 to 1.3 m/s (23 + 12), so config/gait.yaml stays the default.
+# 2026-12-21, `treadgait validate`, 50 intervals, treadmill, with config/gait.yaml's convexified
+# cost Hessians (strategy.convexified_costs): 41 of 52 measures within the bundled human ranges
+# (config/gait.yaml: 38), 9 of 13 speed trends the human way (6), RMSE to the reference motion hip /
+# knee / ankle 11.4 / 8.6 / 6.6 deg (4.4 / 6.8 / 7.1), first vertical GRF peak 1.30 BW at 1.2 m/s
+# (1.56), step 0.587 -> 0.651 m from 1.2 to 1.8 m/s; objectives 6-13 % below the exact Hessians'
+# (which gave 42 of 52, RMSE 6.5 / 4.5 / 3.8, 1.26 BW: README, "Human walking data"). Its solves take
+# longer: 477-1848 IPOPT iterations cold (270-310), and warm steps of hundreds (23 + 12), so
+# config/gait.yaml stays the default.
 # ROS parameter format. Angles deg, accelerations m/s^2.
 treadgait_gait:
   ros__parameters:
