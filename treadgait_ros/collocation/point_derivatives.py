@@ -56,14 +56,16 @@ def _triplet(expr: ca.SX) -> tuple[np.ndarray, np.ndarray]:
 def build(point: ca.Function, boundary: ca.Function, integrand_rows: np.ndarray,
           convexified_rows: np.ndarray = ()) -> PointDerivatives:
     """Differentiate point(z, c) and boundary(z_b, I) (see collocation.separable);
-    point_convexified_hess(z, c): the dense Hessians of the convexified rows of y over the
-    variables they read, side by side (ns x ns * rows)."""
+    point_hess(z, c, mu) leaves out the convexified rows of y (their mu entries are ignored), and
+    point_convexified_hess(z, c) gives their dense Hessians over the variables they read, side by
+    side (ns x ns * rows)."""
     ny = point.size1_out(0)
     z = ca.SX.sym("z", point.size1_in(0))
     c = ca.SX.sym("c", point.size1_in(1))
     mu = ca.SX.sym("mu", ny)
     y = point(z, c)
-    jac, (hess, _) = ca.jacobian(y, z), ca.hessian(ca.dot(mu, y), z)
+    exact = np.setdiff1d(np.arange(ny), np.asarray(convexified_rows, np.int64)).tolist()
+    jac, (hess, _) = ca.jacobian(y, z), ca.hessian(ca.dot(mu[exact], y[exact]), z)
     opts = {"cse": True}
     f = {"point_jac": ca.Function("point_jac", [z, c], [_nonzeros(jac)], opts),
          "point_hess": ca.Function("point_hess", [z, c, mu], [_nonzeros(hess)], opts)}

@@ -208,15 +208,10 @@ class SeparableNLP:
         if self.n_integrals:
             mu = mu + ca.mtimes(_dm(self.Q.T), lag_I)
         mu = ca.reshape(mu, self.point.size1_out(0), self.n)
-        if self.convexified_rows.size:   # their second derivatives come PSD-projected below
-            mu_convexified = mu[self.convexified_rows.tolist(), :]
-            keep = np.ones(self.point.size1_out(0))
-            keep[self.convexified_rows] = 0.0
-            mu = ca.mtimes(ca.diag(ca.DM(keep)), mu)
-        H = ca.vec(self._map(self.point_hess)(Zw, C, mu))
+        H = ca.vec(self._map(self.point_hess)(Zw, C, mu))   # without the convexified rows: they follow
         hess = ca.sparsity_cast(ca.mtimes(_dm(self.hess_map), ca.vertcat(H, hb)), self.hess_sparsity)
         if self.convexified_rows.size:
-            hess = hess + self._convexified_hessian(Zw, C, mu_convexified)
+            hess = hess + self._convexified_hessian(Zw, C, mu[self.convexified_rows.tolist(), :])
         if self.n_integrals:
             # second-order terms of the boundary through the integrals
             QJ = ca.sparsity_cast(ca.mtimes(_dm(self.qj_integrand_map),
