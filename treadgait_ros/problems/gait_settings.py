@@ -129,7 +129,7 @@ class GaitSettings:
                 raise InputError(f"cost: unknown term {term!r}; known: {', '.join(COST_TERMS)}")
             if not (np.isfinite(weight) and weight >= 0):
                 raise InputError(f"cost.{term} must be a non-negative weight, got {weight!r}")
-        if isinstance(self.convexified_costs, str) or any(t not in COST_TERMS for t in self.convexified_costs):
+        if not isinstance(self.convexified_costs, (tuple, list)) or any(t not in COST_TERMS for t in self.convexified_costs):
             raise InputError(f"strategy.convexified_costs must list cost terms ({', '.join(COST_TERMS)}), "
                              f"got {self.convexified_costs!r}")
         if not any(self.cost_weights.values()):
