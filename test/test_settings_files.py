@@ -35,6 +35,28 @@ def test_a_partial_file_changes_only_its_keys(tmp_path):
     assert settings.intervals == 30
 
 
+def test_several_files_are_laid_in_order_the_last_on_top(tmp_path):
+    first = _write(tmp_path / "first.yaml", "treadgait_gait",
+                   {"cost": {"metabolic_energy": 0.2}, "intervals": 30})
+    second = _write(tmp_path / "second.yaml", "treadgait_gait",
+                    {"intervals": 40, "step_time_bounds": [0.39, 0.41]})
+    settings = load_gait_settings(layered_parameters([first, second], *GAIT))
+    assert settings.intervals == 40
+    assert settings.cost_weights["metabolic_energy"] == 0.2
+    assert settings.step_time_bounds == (0.39, 0.41)
+    assert load_gait_settings(layered_parameters([second, first], *GAIT)).intervals == 30
+    assert load_gait_settings(layered_parameters([], *GAIT)) == load_gait_settings()
+
+
+def test_the_cli_takes_config_more_than_once(tmp_path):
+    from treadgait_ros.cli.main import build_parser
+    extra = _write(tmp_path / "bounds.yaml", "treadgait_gait", {"step_time_bounds": [0.39, 0.41]})
+    args = build_parser().parse_args(["predict", "--belt-speed", "1.8", "--out", str(tmp_path / "o"),
+                                      "--config", "human_like_gait.yaml", "--config", str(extra)])
+    settings = load_gait_settings(layered_parameters(args.config, *GAIT))
+    assert settings.step_time_bounds == (0.39, 0.41) and settings.cost_weights["metabolic_energy"] == 0.1
+
+
 def test_a_full_copy_changes_nothing(tmp_path):
     path = tmp_path / "copy.yaml"
     path.write_text((config_dir() / "gait.yaml").read_text())

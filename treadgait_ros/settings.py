@@ -71,14 +71,17 @@ def merged_parameters(base: dict, overrides: dict, where: str, key_path: tuple[s
     return out
 
 
-def layered_parameters(path, file_name: str, node: str) -> dict:
-    """The package's config/<file_name> parameters of `node` with those of the file at `path`
-    (as given, else a file of that name in the package's config folder) laid over them key by
-    key (None: the package's alone), so that a settings file need hold only what it changes."""
-    base = default_parameters(file_name, node)
-    if path is None:
-        return base
-    path = Path(path)
-    if not path.is_file() and not path.is_absolute() and (config_dir() / path).is_file():
-        path = config_dir() / path
-    return merged_parameters(base, load_parameters(path, node), str(path))
+def layered_parameters(paths, file_name: str, node: str) -> dict:
+    """The package's config/<file_name> parameters of `node` with those of each file in `paths`
+    (one path, a sequence laid in order, or None: the package's alone) laid over them key by key,
+    so that a settings file need hold only what it changes. A path is taken as given, else as a
+    file of that name in the package's config folder."""
+    params = default_parameters(file_name, node)
+    if paths is None or isinstance(paths, (str, Path)):
+        paths = [] if paths is None else [paths]
+    for path in paths:
+        path = Path(path)
+        if not path.is_file() and not path.is_absolute() and (config_dir() / path).is_file():
+            path = config_dir() / path
+        params = merged_parameters(params, load_parameters(path, node), str(path))
+    return params

@@ -12,7 +12,9 @@ def add_gait_inputs(p) -> None:
     p.add_argument("--intervals", type=int, default=None, help="mesh intervals (default config/gait.yaml)")
     p.add_argument("--model", type=Path, default=None, help="OpenSim model (default: bundled 2D_gait.osim)")
     p.add_argument("--edits", type=Path, default=None, help=EDITS_HELP)
-    p.add_argument("--config", type=Path, default=None, help="settings YAML laid over config/gait.yaml (only what it changes)")
+    p.add_argument("--config", type=Path, action="append", default=None,
+                   help="settings YAML laid over config/gait.yaml (only what it changes); repeat to lay "
+                        "several in order, the last on top")
 
 
 def add_result_outputs(p, json_help: str = "print one JSON object of measures on stdout") -> None:

@@ -15,6 +15,7 @@ GRFs in ROS axes (REP 103).
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -84,10 +85,10 @@ class GaitService:
         self.predictor = predictor if predictor is not None else GaitPredictor(self.model, settings)
 
     @classmethod
-    def from_files(cls, config: str | Path | None = None, model_file: str | Path | None = None,
+    def from_files(cls, config: str | Path | Sequence[str | Path] | None = None, model_file: str | Path | None = None,
                    edits_file: str | Path | None = None, cache_folder: str | Path | None = None,
                    **overrides) -> GaitService:
-        """From a gait settings YAML laid over config/gait.yaml (None: that file alone), a model file and an edits YAML
+        """From gait settings YAMLs laid in order over config/gait.yaml (None: that file alone), a model file and an edits YAML
         replacing its defaults, and settings overrides (None values keep the file's)."""
         settings = load_gait_settings(layered_parameters(config, "gait.yaml", "treadgait_gait")).with_overrides(
             model_file=Path(model_file) if model_file else None, **overrides)
