@@ -8,6 +8,10 @@ treadgait_gait:
     intervals: 50
     tolerance: 1.0e-4
     constraint_tolerance: 1.0e-4
+    acceptable_tolerance: 0.0                          # IPOPT's acceptable level (0: off): stop once the NLP error has
+    acceptable_iterations: 15                          # stayed under it this many iterations in a row (constraints and
+                                                       # complementarity as tight as a full solve's): ends the cycles in
+                                                       # which the human-like settings' solves stall
     max_iterations: 1500
     speed_limits: [0.5, 2.0]                           # admissible walking / belt speeds (each belt of split belts)
     grade_limits: [-15.0, 15.0]                        # admissible treadmill grades, deg, uphill positive

@@ -194,6 +194,18 @@ def test_bad_strategy_settings_name_the_value(field, value, message):
         load_gait_settings(params)
 
 
+@pytest.mark.parametrize(("field", "value", "message"), [
+    ("acceptable_tolerance", 1e-5, "acceptable_tolerance must be 0 (off) or above tolerance (0.0001), got 1e-05"),
+    ("acceptable_tolerance", -1.0, "acceptable_tolerance must be 0 (off) or above tolerance"),
+    ("acceptable_iterations", 0, "acceptable_iterations must be a positive integer, got 0"),
+    ("acceptable_iterations", 2.5, "acceptable_iterations must be a positive integer, got 2.5"),
+])
+def test_bad_acceptable_levels_name_the_value(field, value, message):
+    params = {**default_parameters("gait.yaml", "treadgait_gait"), field: value}
+    with pytest.raises(InputError, match=re.escape(message)):
+        load_gait_settings(params)
+
+
 def test_a_moved_guess_says_which_frame_it_is_in(coarse_gait):
     """to_surface records the surface it moved a guess to, so moving it again shifts it only by
     the difference of belt velocities (a treadmill optimum -> ground -> ground -> belt again)."""
@@ -257,6 +269,26 @@ def test_a_guess_without_its_multipliers_descends_to_the_optimum_its_multipliers
     assert with_multipliers.measures["converged"] and without.measures["converged"]
     assert without.measures["objective"] == pytest.approx(with_multipliers.measures["objective"], rel=5e-3)
 
+
+
+def test_an_acceptable_level_stops_a_descent_earlier_near_the_optimum(coarse_gait):
+    """acceptable_tolerance hands IPOPT its acceptable_* options: a warm descent (1.0 -> 1.3 m/s,
+    8 intervals, tolerance 1e-8) stops at "Solved_To_Acceptable_Level", a success, once its NLP
+    error has stayed under 1e-3 for 2 iterations with the constraints within
+    constraint_tolerance: in fewer iterations than the full solve, at nearly its optimum."""
+    settings, model, base = coarse_gait
+    surface = Surface("treadmill", COARSE_SPEED * 1.3)
+    tight = settings.with_overrides(warm_coarse_intervals=0, tolerance=1e-8)
+    full = GaitPredictor(model, tight).predict(surface, base.half)
+    predictor = GaitPredictor(model, tight.with_overrides(acceptable_tolerance=1e-3, acceptable_iterations=2))
+    assert predictor.options.extra["acceptable_constr_viol_tol"] == settings.constraint_tolerance
+    assert "acceptable_tol" not in GaitPredictor(model, settings).options.extra   # off by default
+    early = predictor.predict(surface, base.half)
+    assert full.measures["starts"][0]["phases"][0]["status"] == "Solve_Succeeded"
+    assert early.measures["starts"][0]["phases"][0]["status"] == "Solved_To_Acceptable_Level"
+    assert early.measures["converged"]
+    assert early.measures["iterations"] < full.measures["iterations"]
+    assert early.measures["objective"] == pytest.approx(full.measures["objective"], rel=1e-3)
 
 
 def test_a_coarse_correction_adds_the_coarse_change_in_normalized_time():

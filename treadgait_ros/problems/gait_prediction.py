@@ -49,10 +49,22 @@ class GaitResult:
     stages: dict = field(default_factory=dict)
 
 
+COMPLEMENTARITY_TOLERANCE = 1e-4   # IPOPT's compl_inf_tol (its default), which a full solve meets
+
+
 def solver_options(settings: GaitSettings) -> SolverOptions:
-    """IPOPT options of the gait problems."""
-    return SolverOptions(tol=settings.tolerance, max_iter=settings.max_iterations,
-                         extra={"constr_viol_tol": settings.constraint_tolerance})
+    """IPOPT options of the gait problems: settings.tolerance on the NLP error and
+    constraint_tolerance on the constraints; with acceptable_tolerance on, IPOPT also stops
+    ("Solved_To_Acceptable_Level", a success) once the NLP error has stayed under it for
+    acceptable_iterations iterations in a row with the constraints and complementarity within
+    the same tolerances as a full solve (IPOPT's acceptable_* options)."""
+    extra = {"constr_viol_tol": settings.constraint_tolerance}
+    if settings.acceptable_tolerance:
+        extra.update(acceptable_tol=settings.acceptable_tolerance, acceptable_iter=settings.acceptable_iterations,
+                     acceptable_constr_viol_tol=settings.constraint_tolerance,
+                     acceptable_compl_inf_tol=COMPLEMENTARITY_TOLERANCE, acceptable_dual_inf_tol=1e10,
+                     acceptable_obj_change_tol=1e20)
+    return SolverOptions(tol=settings.tolerance, max_iter=settings.max_iterations, extra=extra)
 
 
 def half_cycle(solution: Solution) -> Solution:

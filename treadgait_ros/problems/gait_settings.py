@@ -38,6 +38,8 @@ class GaitSettings:
     intervals: int
     tolerance: float
     constraint_tolerance: float
+    acceptable_tolerance: float   # IPOPT's acceptable_tol (0: off), with constraint_tolerance kept
+    acceptable_iterations: int    # ... for this many consecutive iterations
     max_iterations: int
     speed_limits: tuple[float, float]
     step_time_bounds: tuple[float, float]
@@ -96,6 +98,12 @@ class GaitSettings:
             v = getattr(self, name)
             if not (np.isfinite(v) and v > 0):
                 raise InputError(f"{name} must be positive, got {v!r}")
+        if not (self.acceptable_tolerance == 0 or self.tolerance < self.acceptable_tolerance < np.inf):
+            raise InputError(f"acceptable_tolerance must be 0 (off) or above tolerance ({self.tolerance}), "
+                             f"got {self.acceptable_tolerance!r}")
+        if isinstance(self.acceptable_iterations, bool) or not isinstance(self.acceptable_iterations, (int, np.integer)) \
+                or self.acceptable_iterations < 1:
+            raise InputError(f"acceptable_iterations must be a positive integer, got {self.acceptable_iterations!r}")
         lo, hi = self.speed_limits
         if not (0 <= lo < hi):
             raise InputError(f"speed_limits must satisfy 0 <= lower < upper, got {self.speed_limits}")
@@ -196,6 +204,8 @@ def load_gait_settings(params: dict | None = None) -> GaitSettings:
             intervals=int(params["intervals"]),
             tolerance=float(params["tolerance"]),
             constraint_tolerance=float(params["constraint_tolerance"]),
+            acceptable_tolerance=float(params["acceptable_tolerance"]),
+            acceptable_iterations=params["acceptable_iterations"],   # checked: an integer
             max_iterations=int(params["max_iterations"]),
             speed_limits=tuple(float(v) for v in params["speed_limits"]),
             step_time_bounds=tuple(float(v) for v in params["step_time_bounds"]),
