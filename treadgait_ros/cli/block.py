@@ -23,7 +23,8 @@ def add_parser(subparsers) -> None:
     p.add_argument("--motion", default="all", help="fall, rotate, translate or all (default all)")
     p.add_argument("--out", required=True, type=Path, help="output folder (created)")
     p.add_argument("--intervals", type=int, default=None, help="mesh intervals for every motion")
-    p.add_argument("--config", type=Path, action="append", default=None, help="settings YAML laid over config/block.yaml (only what it changes); repeat to lay several in order")
+    p.add_argument("--config", type=Path, action="append", default=None,
+                   help="settings YAML laid over config/block.yaml (only what it changes); repeat to lay several in order")
     p.add_argument("--json", action="store_true", help="print one JSON object of measures on stdout")
     p.set_defaults(func=run)
 

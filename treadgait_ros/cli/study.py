@@ -22,7 +22,8 @@ def add_parser(subparsers) -> None:
     p.add_argument("--out", required=True, type=Path, help="output folder (created)")
     p.add_argument("--intervals", type=int, default=None, help="gait mesh intervals (default config/gait.yaml)")
     p.add_argument("--config", type=Path, action="append", default=None,
-                   help="study settings YAML laid over config/study.yaml (belt speeds, step-time bounds; only what it changes); repeat to lay several in order")
+                   help="study settings YAML laid over config/study.yaml (belt speeds, step-time bounds; only what it "
+                        "changes); repeat to lay several in order")
     p.set_defaults(func=run)
 
 
