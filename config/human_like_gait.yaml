@@ -30,5 +30,14 @@ treadgait_gait:
     trunk_stability:
       limits: [2.4516625, 2.4516625]                   # 0.25 g both ways; Ong et al.'s vertical 0.5 g left the first
                                                        # vGRF peak at 1.52 BW at 1.2 m/s (0.25 g: 1.27 BW)
+    acceptable_tolerance: 2.0e-3                       # IPOPT's acceptable level after 15 iterations in a row (config/
+                                                       # gait.yaml): 2026-12-21, `validate`, cold 0.7 / 1.2 / 1.326 / 1.8
+                                                       # m/s in 705 / 429 / 494 / 572 iterations, 1017 s in all (off: 660 / 721
+                                                       # / 477 / 1848 and 2636 s, 1.8 m/s with its 20-interval search at the
+                                                       # 1500-iteration limit, cycling at 0.3089), objectives within 0.06 %
+    strategy:
+      warm_coarse_intervals: 0                         # one-level warm starts: on 10 intervals these settings' optima do not
+                                                       # converge (1.8 m/s: 1500 iterations at infeasibility 6e-4), and a
+                                                       # two-level warm descent stalled there (1000+ iterations)
     conditional_switch_width: 0.1                      # rad: the hip past the psoas' switch at 45 deg stalls warm
                                                        # descents at 0.05 (1653 iterations against 26)
