@@ -8,8 +8,8 @@
 # knee / ankle 11.4 / 8.6 / 6.6 deg (4.4 / 6.8 / 7.1), first vertical GRF peak 1.30 BW at 1.2 m/s
 # (1.56), step 0.587 -> 0.651 m from 1.2 to 1.8 m/s; objectives 6-13 % below the exact Hessians'
 # (which gave 42 of 52, RMSE 6.5 / 4.5 / 3.8, 1.26 BW: README, "Human walking data"). Its solves take
-# longer: 477-1848 IPOPT iterations cold (270-310), and warm steps of hundreds (23 + 12), so
-# config/gait.yaml stays the default.
+# longer: 429-705 IPOPT iterations cold with the acceptable level below (the default's 270-310), and
+# warm steps of hundreds (the default's 23 + 12), so config/gait.yaml stays the default.
 # ROS parameter format. Angles deg, accelerations m/s^2.
 treadgait_gait:
   ros__parameters:
