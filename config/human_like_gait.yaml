@@ -2,14 +2,14 @@
 # walking data"): laid over config/gait.yaml, so this file holds only what it changes.
 #   treadgait validate --config config/human_like_gait.yaml --out DIR
 #   treadgait predict --belt-speed 1.2 --config config/human_like_gait.yaml --out DIR
-# 2026-12-21, `treadgait validate`, 50 intervals, treadmill, with config/gait.yaml's convexified
-# cost Hessians (strategy.convexified_costs): 41 of 52 measures within the bundled human ranges
-# (config/gait.yaml: 38), 9 of 13 speed trends the human way (6), RMSE to the reference motion hip /
-# knee / ankle 11.4 / 8.6 / 6.6 deg (4.4 / 6.8 / 7.1), first vertical GRF peak 1.30 BW at 1.2 m/s
-# (1.56), step 0.587 -> 0.651 m from 1.2 to 1.8 m/s; objectives 6-13 % below the exact Hessians'
-# (which gave 42 of 52, RMSE 6.5 / 4.5 / 3.8, 1.26 BW: README, "Human walking data"). Its solves take
-# longer: 429-705 IPOPT iterations cold with the acceptable level below (the default's 270-310), and
-# warm steps of hundreds (the default's 23 + 12), so config/gait.yaml stays the default.
+# 2026-12-21 (fifth session), `treadgait validate`, 50 intervals, treadmill, cold, with config/gait.yaml's
+# convexified cost Hessians: 41 of 52 measures within the bundled human ranges (config/gait.yaml: 38),
+# 9 of 13 speed trends the human way (6), RMSE to the reference motion hip / knee / ankle 4.3 / 3.3 /
+# 2.2 deg (4.4 / 6.8 / 7.1; the paper 5.5 / 6.5 / 8.5), first vertical GRF peak 1.28 BW at 1.2 m/s
+# (1.56), step 0.613 -> 0.689 m from 1.2 to 1.8 m/s at 118 -> 157 steps a minute, within people's
+# ranges at every speed (README, "Human walking data"). Its solves take longer: 287-1807 IPOPT
+# iterations cold (the default's 270-310), and warm steps of hundreds (the default's 23 + 12), so
+# config/gait.yaml stays the default.
 # ROS parameter format. Angles deg, accelerations m/s^2.
 treadgait_gait:
   ros__parameters:
@@ -27,11 +27,14 @@ treadgait_gait:
     cost:
       metabolic_energy: 0.1                            # Bhargava et al. 2004, beside effort 1: longer, slower steps
       trunk_stability: 1.0                             # Ong et al. 2019's head stability on the trunk: a softer landing
+      joint_acceleration: 2.0e-5                       # Falisse et al. 2019 weigh one: steps and cadence within people's at
+                                                       # every speed, RMSE to the reference 4.3 / 3.3 / 2.2 deg (without:
+                                                       # 11.4 / 8.6 / 6.6); 5e-5 moved the step < 0.5 %
     trunk_stability:
       limits: [2.4516625, 2.4516625]                   # 0.25 g both ways; Ong et al.'s vertical 0.5 g left the first
                                                        # vGRF peak at 1.52 BW at 1.2 m/s (0.25 g: 1.27 BW)
     acceptable_tolerance: 2.0e-3                       # IPOPT's acceptable level after 15 iterations in a row (config/
-                                                       # gait.yaml): 2026-12-21, `validate`, cold 0.7 / 1.2 / 1.326 / 1.8
+                                                       # gait.yaml); before joint_acceleration, `validate`, cold 0.7 / 1.2 / 1.326 / 1.8
                                                        # m/s in 705 / 429 / 494 / 572 iterations, 1017 s in all (off: 660 / 721
                                                        # / 477 / 1848 and 2636 s, 1.8 m/s with its 20-interval search at the
                                                        # 1500-iteration limit, cycling at 0.3089), objectives within 0.06 %

@@ -104,7 +104,8 @@ def test_the_human_like_settings_change_bounds_costs_trunk_limits_and_ramps(tmp_
                                            "acceptable_tolerance", "warm_coarse_intervals"}
     assert settings.bounds["knee_angle_r"] == (-135.0, 0.0) and settings.bounds["hip_flexion_l"] == (-30.0, 120.0)
     assert settings.bounds["lumbar"] == default.bounds["lumbar"]
-    assert settings.cost_weights == {**default.cost_weights, "metabolic_energy": 0.1, "trunk_stability": 1.0}
+    assert settings.cost_weights == {**default.cost_weights, "metabolic_energy": 0.1, "trunk_stability": 1.0,
+                                     "joint_acceleration": 2e-5}
     assert settings.trunk_limits == pytest.approx((0.25 * 9.80665, 0.25 * 9.80665))
 
 
