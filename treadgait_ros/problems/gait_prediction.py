@@ -62,8 +62,7 @@ def solver_options(settings: GaitSettings) -> SolverOptions:
     if settings.acceptable_tolerance:
         extra.update(acceptable_tol=settings.acceptable_tolerance, acceptable_iter=settings.acceptable_iterations,
                      acceptable_constr_viol_tol=settings.constraint_tolerance,
-                     acceptable_compl_inf_tol=COMPLEMENTARITY_TOLERANCE, acceptable_dual_inf_tol=1e10,
-                     acceptable_obj_change_tol=1e20)
+                     acceptable_compl_inf_tol=COMPLEMENTARITY_TOLERANCE)
     return SolverOptions(tol=settings.tolerance, max_iter=settings.max_iterations, extra=extra)
 
 

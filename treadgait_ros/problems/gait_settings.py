@@ -26,6 +26,13 @@ COST_TERMS = ("effort", "joint_acceleration", "activation_rate", "metabolic_ener
               "trunk_stability")
 
 
+def _check_count(name: str, value, minimum: int) -> None:
+    """InputError naming `value` unless it is an integer (not a bool) of at least `minimum` (0 or 1)."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
+        kind = "positive" if minimum == 1 else "non-negative"
+        raise InputError(f"{name} must be a {kind} integer, got {value!r}")
+
+
 @dataclass(frozen=True)
 class GaitSettings:
     """Units as in config/gait.yaml: speeds m/s, times s; `bounds` maps a coordinate to
@@ -101,9 +108,7 @@ class GaitSettings:
         if not (self.acceptable_tolerance == 0 or self.tolerance < self.acceptable_tolerance < np.inf):
             raise InputError(f"acceptable_tolerance must be 0 (off) or above tolerance ({self.tolerance}), "
                              f"got {self.acceptable_tolerance!r}")
-        if isinstance(self.acceptable_iterations, bool) or not isinstance(self.acceptable_iterations, (int, np.integer)) \
-                or self.acceptable_iterations < 1:
-            raise InputError(f"acceptable_iterations must be a positive integer, got {self.acceptable_iterations!r}")
+        _check_count("acceptable_iterations", self.acceptable_iterations, 1)
         lo, hi = self.speed_limits
         if not (0 <= lo < hi):
             raise InputError(f"speed_limits must satisfy 0 <= lower < upper, got {self.speed_limits}")
@@ -113,14 +118,11 @@ class GaitSettings:
                              f"got {self.limited_memory_iterations!r}")
         check_starts(self.warm_starts, "strategy.warm_starts")
         check_starts((self.split_start,), "strategy.split_start", ("guess",))
-        if isinstance(self.split_steps, bool) or not isinstance(self.split_steps, (int, np.integer)) \
-                or self.split_steps < 1:
-            raise InputError(f"strategy.split_steps must be a positive integer, got {self.split_steps!r}")
+        _check_count("strategy.split_steps", self.split_steps, 1)
         lo, hi = self.grade_limits
         if not (-45.0 < lo <= 0.0 <= hi < 45.0):
             raise InputError(f"grade_limits must satisfy -45 < lower <= 0 <= upper < 45 deg, got {self.grade_limits}")
-        if isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer)) or self.seed < 0:
-            raise InputError(f"strategy.seed must be a non-negative integer, got {self.seed!r}")
+        _check_count("strategy.seed", self.seed, 0)
         if not (np.isfinite(self.perturbation_deg) and self.perturbation_deg > 0):
             raise InputError(f"strategy.perturbation_deg must be positive, got {self.perturbation_deg!r}")
         for name in ("polish_mu_init", "refine_mu_init", "transition_mu_init"):   # IPOPT's first barrier parameters
@@ -128,9 +130,7 @@ class GaitSettings:
             if not (np.isfinite(value) and 0 < value < 1):
                 raise InputError(f"strategy.{name} must be in (0, 1), got {value!r}")
         for name in ("coarse_intervals", "warm_coarse_intervals"):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
-                raise InputError(f"strategy.{name} must be a non-negative integer, got {value!r}")
+            _check_count(f"strategy.{name}", getattr(self, name), 0)
         object.__setattr__(self, "solve_frame", SurfaceKind.parse(self.solve_frame, "strategy.solve_frame"))
         for term, weight in self.cost_weights.items():
             if term not in COST_TERMS:
