@@ -175,6 +175,9 @@ def test_bad_strategies_are_refused():
 
 @pytest.mark.parametrize(("field", "value", "message"), [
     ("limited_memory_iterations", 0, "limited_memory_iterations must be a positive integer, got 0"),
+    ("limited_memory_iterations", 150.5, "limited_memory_iterations must be a positive integer, got 150.5"),
+    ("split_steps", 1.5, "strategy.split_steps must be a positive integer, got 1.5"),
+    ("seed", 0.5, "strategy.seed must be a non-negative integer, got 0.5"),
     ("solve_frame", "moon", "solve_frame must be 'treadmill' or 'overground', got 'moon'"),
     ("starts", ["tracking", "dice"], "unknown start 'dice'"),
     ("starts", ["guess"], "strategy.starts: start 'guess' begins at 'guess'"),

@@ -9,7 +9,10 @@ import pytest
 
 from treadgait_ros.cli.main import main
 from treadgait_ros.models import GAIT_MODEL, TOES_MODEL, load_model
-from treadgait_ros.io.sto import read_sto
+from treadgait_ros.errors import InputError
+from treadgait_ros.io.sto import StoTable, read_sto
+from treadgait_ros.problems.gait_cycle import reference_coordinates
+from treadgait_ros.problems.gait_structure import gait_structure
 
 REPO = TOES_MODEL.parents[3]
 FILES = ("2D_gait_toes.osim", "referenceCoordinates.sto")
@@ -91,3 +94,14 @@ def test_the_toes_model_with_the_welded_reference_is_a_clear_error(tmp_path, cap
     err = capsys.readouterr().err.strip()
     assert "lacks the column(s) '/jointset/mtp_l/mtp_angle_l/value', '/jointset/mtp_r/mtp_angle_r/value'" in err
     assert "moco2d_toes/referenceCoordinates.sto" in err and not any((tmp_path / "out").glob("*"))
+
+
+def test_a_missing_column_of_another_model_gets_no_toes_hint(models):
+    welded, _ = models
+    reference = read_sto(TOES_MODEL.parent / "referenceCoordinates.sto")
+    label = "/jointset/knee_l/knee_angle_l/value"
+    lacking = StoTable(reference.time, {k: v for k, v in reference.columns.items() if k != label},
+                       reference.metadata)
+    with pytest.raises(InputError, match=f"lacks the column\\(s\\) '{label}'") as err:
+        reference_coordinates(welded, lacking, gait_structure(welded), treadmill=True)
+    assert "moco2d_toes" not in str(err.value)

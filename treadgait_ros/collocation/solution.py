@@ -78,7 +78,9 @@ class Solution:
         return name in self.series
 
     def interpolate(self, time) -> Solution:
-        """The same solution sampled at other times (s, within [time[0], time[-1]]), linearly."""
+        """The same solution sampled at other times (s, within [time[0], time[-1]]), linearly;
+        the multipliers only on the same times, and no coarse counterpart (callers that move a
+        solution to another surface or speed move its counterpart themselves)."""
         time = np.asarray(time, dtype=float)
 
         def resample(group):

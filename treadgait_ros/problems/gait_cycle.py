@@ -24,9 +24,10 @@ def reference_coordinates(model, reference: StoTable, structure: GaitStructure, 
     the reference lacks."""
     missing = [value_path(model, n) for n in model.coordinate_names if value_path(model, n) not in reference.columns]
     if missing:
+        toes = any("mtp" in path for path in missing)   # the bundled toes model's joints
         raise InputError(f"the reference motion lacks the column(s) {', '.join(map(repr, missing))} of the "
-                         f"model's coordinates: set reference_file to a motion of this model "
-                         f"(the toes model's: moco2d_toes/referenceCoordinates.sto)")
+                         f"model's coordinates: set reference_file to a motion of this model"
+                         + (" (the toes model's: moco2d_toes/referenceCoordinates.sto)" if toes else ""))
     kinds, out = coordinate_kinds(model), {}
     for name in model.coordinate_names:
         values = np.asarray(reference.columns[value_path(model, name)], dtype=float)

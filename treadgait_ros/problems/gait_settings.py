@@ -113,9 +113,7 @@ class GaitSettings:
         if not (0 <= lo < hi):
             raise InputError(f"speed_limits must satisfy 0 <= lower < upper, got {self.speed_limits}")
         check_starts(self.starts, "strategy.starts", COLD_ORIGINS)
-        if isinstance(self.limited_memory_iterations, bool) or self.limited_memory_iterations < 1:
-            raise InputError("strategy.limited_memory_iterations must be a positive integer, "
-                             f"got {self.limited_memory_iterations!r}")
+        _check_count("strategy.limited_memory_iterations", self.limited_memory_iterations, 1)
         check_starts(self.warm_starts, "strategy.warm_starts")
         check_starts((self.split_start,), "strategy.split_start", ("guess",))
         _check_count("strategy.split_steps", self.split_steps, 1)
@@ -222,11 +220,11 @@ def load_gait_settings(params: dict | None = None) -> GaitSettings:
             starts=tuple(params["strategy"]["starts"]),
             warm_starts=tuple(params["strategy"]["warm_starts"]),
             split_start=str(params["strategy"]["split_start"]),
-            split_steps=int(params["strategy"]["split_steps"]),
+            split_steps=params["strategy"]["split_steps"],   # checked: an integer
             grade_limits=tuple(float(v) for v in params["grade_limits"]),
             solve_frame=SurfaceKind.parse(params["strategy"]["solve_frame"], "strategy.solve_frame"),
-            limited_memory_iterations=int(params["strategy"]["limited_memory_iterations"]),
-            seed=int(params["strategy"]["seed"]),
+            limited_memory_iterations=params["strategy"]["limited_memory_iterations"],   # checked: an integer
+            seed=params["strategy"]["seed"],   # checked: an integer
             polish_mu_init=float(params["strategy"]["polish_mu_init"]),
             coarse_intervals=params["strategy"]["coarse_intervals"],   # checked: an integer
             refine_mu_init=float(params["strategy"]["refine_mu_init"]),
