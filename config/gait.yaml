@@ -76,6 +76,10 @@ treadgait_gait:
                                                        # 50 intervals, 2026-12-18: 0.7 / 1.2 / 1.8 m/s reach 0.003973 / 0.013460 /
                                                        # 0.032019 (directly on 50: 0.004169 / 0.013700 / 0.032173) in 11 / 25 / 15
                                                        # refining iterations; from 15 or 12 intervals up to 1.6 % costlier
+      coarse_stall_iterations: 0                       # > 0: a cold start's exact descent on that mesh stops once its lowest
+                                                       # feasible objective has not fallen by 1e-4 of itself for this many
+                                                       # iterations (status Stopped_Stalled), and is refined from there
+                                                       # (gait_strategy.StallWatch). 0: off, as the default's descents end
       refine_mu_init: 1.0e-8                           # IPOPT's first barrier parameter of that refinement (no multipliers carry
                                                        # over a mesh change). 1.2 m/s from 20 intervals: 1e-7 -> 0.013715,
                                                        # 3e-8 -> 0.013515, 1e-8 -> 0.013460, 1e-9 -> 0.013437 (56 iterations);

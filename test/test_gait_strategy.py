@@ -15,7 +15,9 @@ from treadgait_ros.problems.gait_structure import gait_structure
 from treadgait_ros.models.naming import value_path
 from treadgait_ros.problems.surface import Surface
 from treadgait_ros.collocation import Solution
-from treadgait_ros.problems.gait_strategy import COLD_ORIGINS, check_starts, coarse_corrected, first_starts, origin
+from treadgait_ros.collocation.solver import IterationInfo
+from treadgait_ros.problems.gait_strategy import (COLD_ORIGINS, STALLED, StallWatch, check_starts, coarse_corrected,
+                                                  first_starts, origin)
 from treadgait_ros.errors import InputError
 from treadgait_ros.models import load_model
 from treadgait_ros.problems.gait_settings import load_gait_settings
@@ -129,6 +131,45 @@ def test_the_refined_optimum_is_no_costlier_than_the_direct_one(coarse_gait, ref
     assert result.measures["objective"] <= 1.01 * direct.measures["objective"]
 
 
+def _watched(watch, iterates):
+    """The iteration at which `watch` asks IPOPT to stop over (objective, infeasibility) iterates, or None."""
+    for k, (objective, infeasibility) in enumerate(iterates):
+        if watch(IterationInfo(k, objective, infeasibility, 0.0)):
+            return k
+    return None
+
+
+def test_the_stall_watch_stops_a_cycle_and_not_a_descent():
+    """A descent falling by 0.1 % an iteration is never stopped; a cycle within 0.05 % of its
+    lowest, infeasible every third iterate, is stopped `iterations` after its last real fall,
+    at a feasible iterate; the caller's own stop still stops it."""
+    descent = [(1.0 - 1e-3 * k, 1e-6) for k in range(300)]
+    assert _watched(StallWatch(None, 20, 1e-4), descent) is None
+    cycle = descent[:10] + [(0.991 + 5e-4 * (k % 2), 1e-3 if k % 3 == 0 else 1e-6) for k in range(200)]
+    watch = StallWatch(None, 20, 1e-4)
+    stopped = _watched(watch, cycle)
+    assert stopped is not None and stopped == watch.fired and 29 <= stopped <= 31
+    assert cycle[stopped][1] <= 1e-4
+    assert _watched(StallWatch(lambda info: info.iteration == 5, 20, 1e-4), descent) == 5
+    assert _watched(StallWatch(None, 20, 1e-4), [(1.0, 1e-3)] * 100) is None   # never feasible: never stalled
+
+
+def test_a_stalled_coarse_search_is_refined_to_the_fine_optimum(coarse_gait, refined):
+    """Asked for a tolerance of 1e-11, the coarse search's objective stops falling long before
+    its NLP error does: the stall stop (5 iterations) ends it (Stopped_Stalled) and the
+    refinement on the fine mesh still converges, to the optimum of the default tolerance
+    (within 1 %)."""
+    settings, result = refined
+    _, model, _ = coarse_gait
+    stalled = GaitPredictor(model, settings.with_overrides(tolerance=1e-11, coarse_stall_iterations=5)).predict(
+        Surface("treadmill", COARSE_SPEED))
+    phases = stalled.measures["starts"][0]["phases"]
+    assert [(p["phase"], p["status"]) for p in phases][1] == ("exact Hessian", STALLED)
+    assert phases[1]["iterations"] < settings.max_iterations
+    assert stalled.measures["converged"], stalled.measures["status"]
+    assert stalled.measures["objective"] == pytest.approx(result.measures["objective"], rel=1e-2)
+
+
 def test_perturbed_starts_are_seeded(coarse_gait):
     """The same seed gives the same perturbed start, another seed another; the offsets are
     smooth, of about the configured rms, and leave the forward translation alone."""
@@ -185,6 +226,7 @@ def test_bad_strategies_are_refused():
     ("perturbation_deg", 0.0, "strategy.perturbation_deg must be positive, got 0.0"),
     ("polish_mu_init", 1.5, "strategy.polish_mu_init must be in (0, 1), got 1.5"),
     ("coarse_intervals", -1, "strategy.coarse_intervals must be a non-negative integer, got -1"),
+    ("coarse_stall_iterations", 2.5, "strategy.coarse_stall_iterations must be a non-negative integer, got 2.5"),
     ("warm_coarse_intervals", 2.5, "strategy.warm_coarse_intervals must be a non-negative integer, got 2.5"),
     ("coarse_intervals", "20", "strategy.coarse_intervals must be a non-negative integer, got '20'"),
     ("refine_mu_init", 0.0, "strategy.refine_mu_init must be in (0, 1), got 0.0"),

@@ -25,7 +25,7 @@ from treadgait_ros.problems.gait_cycle import (change_frame, full_stride, pertur
 from treadgait_ros.problems.gait_problem import predictive_problem, split_belt_problem, tracking_problem
 from treadgait_ros.problems.surface import ProblemKind, Surface, SurfaceKind
 from treadgait_ros.problems.gait_settings import GaitSettings
-from treadgait_ros.problems.gait_strategy import (choose, converged, descend, near_start, origin, refine,
+from treadgait_ros.problems.gait_strategy import (barrier_from, choose, converged, descend, near_start, origin, refine,
                                                   two_level_descend)
 from treadgait_ros.problems.gait_structure import SIDES, GaitStructure, gait_structure
 from treadgait_ros.models.metabolics import basal_rate
@@ -358,7 +358,8 @@ class GaitPredictor:
                     two_level = self._coarse_start(guess, frame, graded)
             if two_level is None:
                 outcome = descend(search, frame, begin, name, options, report,
-                                  self.settings.limited_memory_iterations, self.settings.polish_mu_init)
+                                  self.settings.limited_memory_iterations, self.settings.polish_mu_init,
+                                  self.settings.coarse_stall if coarse else None)
             else:
                 coarse_problem, coarse_begin = two_level
                 outcome = two_level_descend(search, coarse_problem, frame, begin, coarse_begin, name, options,
@@ -372,12 +373,17 @@ class GaitPredictor:
         chosen = choose(outcomes)
         half = solved = chosen.solution
         if frame.kind != surface.kind:
+            # polished where it is, at polish_mu_init: with its multipliers when it converged, else
+            # without (near_start). IPOPT's warm-start barrier (1e-6) or its defaults moved the
+            # human-like optima off first: 1.2 -> 1.3 m/s warm, 267 polishing iterations against 6
             moved = to_surface(half, self.model, self.structure, surface)
+            polish = barrier_from(self.options, self.settings.polish_mu_init)
             if not half.success:
                 moved.multipliers = {}
+                polish = near_start(self.options, self.settings.polish_mu_init)
             half = chosen.run_phase(f"{surface.kind} frame", self.problem(ProblemKind.PREDICTIVE, surface.kind,
                                                                           graded=graded),
-                                    surface, moved, self.options, report)
+                                    surface, moved, polish, report)
         half.coarse = self._coarse_counterpart(chosen.coarse, solved, frame, surface, graded, report)
         stride, outputs, measures = measure(self.model, self.settings, half, surface)
         if half.coarse is not None:

@@ -70,6 +70,7 @@ class GaitSettings:
     seed: int
     polish_mu_init: float
     coarse_intervals: int       # cold starts solved on this mesh, then refined (0: on `intervals`)
+    coarse_stall_iterations: int   # their exact phase stops after this many iterations without progress (0: off)
     refine_mu_init: float
     warm_coarse_intervals: int  # warm starts first solved on this mesh, the change carried over (0: off)
     transition_mu_init: float   # IPOPT's first barrier parameter of a transition's descent
@@ -92,6 +93,11 @@ class GaitSettings:
     def coarse_mesh(self) -> int | None:
         """Intervals of the mesh cold starts are solved on, when coarser than `intervals`."""
         return self.coarse_intervals if 0 < self.coarse_intervals < self.intervals else None
+
+    @property
+    def coarse_stall(self) -> tuple[int, float] | None:
+        """(iterations, feasibility) of the coarse search's stall stop (gait_strategy.StallWatch), or None."""
+        return (self.coarse_stall_iterations, self.constraint_tolerance) if self.coarse_stall_iterations else None
 
     @property
     def warm_coarse_mesh(self) -> int | None:
@@ -127,7 +133,7 @@ class GaitSettings:
             value = getattr(self, name)
             if not (np.isfinite(value) and 0 < value < 1):
                 raise InputError(f"strategy.{name} must be in (0, 1), got {value!r}")
-        for name in ("coarse_intervals", "warm_coarse_intervals"):
+        for name in ("coarse_intervals", "coarse_stall_iterations", "warm_coarse_intervals"):
             _check_count(f"strategy.{name}", getattr(self, name), 0)
         object.__setattr__(self, "solve_frame", SurfaceKind.parse(self.solve_frame, "strategy.solve_frame"))
         for term, weight in self.cost_weights.items():
@@ -227,6 +233,7 @@ def load_gait_settings(params: dict | None = None) -> GaitSettings:
             seed=params["strategy"]["seed"],   # checked: an integer
             polish_mu_init=float(params["strategy"]["polish_mu_init"]),
             coarse_intervals=params["strategy"]["coarse_intervals"],   # checked: an integer
+            coarse_stall_iterations=params["strategy"]["coarse_stall_iterations"],   # checked: an integer
             refine_mu_init=float(params["strategy"]["refine_mu_init"]),
             warm_coarse_intervals=params["strategy"]["warm_coarse_intervals"],   # checked: an integer
             transition_mu_init=float(params["strategy"]["transition_mu_init"]),

@@ -37,6 +37,44 @@ LIMITED_MEMORY = {"hessian_approximation": "limited-memory"}
 NEAR_START = {option: 1e-9 for option in ("bound_push", "bound_frac", "slack_bound_push", "slack_bound_frac")}
 
 
+STALL_RELATIVE = 1e-4   # a fall of the lowest feasible objective by less than this fraction of it is no progress
+STALL_BAND = 1e-3       # a stalled descent stops at a feasible iterate within this fraction of that lowest
+STALLED = "Stopped_Stalled"   # a phase's status when StallWatch stopped it
+
+
+@dataclass
+class StallWatch:
+    """Progress callback of one IPOPT phase (wrapping `inner`, the caller's, which may be None)
+    that asks IPOPT to stop once the descent has stalled: `iterations` iterations have passed
+    since the lowest objective among feasible iterates (largest constraint violation at most
+    `feasibility`) last fell by STALL_RELATIVE of it, and the iterate is feasible and within
+    STALL_BAND of that lowest. `fired`: the iteration it stopped at (None: it did not).
+    Why: the human-like descents on the coarse mesh cycle near their optimum, the objective
+    within 0.1 % for 1450 iterations, their NLP error above the acceptable level (README,
+    known limits)."""
+
+    inner: object
+    iterations: int
+    feasibility: float
+    best: float = np.inf
+    since: int = 0
+    fired: int | None = None
+
+    def __call__(self, info) -> bool:
+        """True to stop IPOPT: when the caller's callback says so, or the descent has stalled."""
+        stop = bool(self.inner(info)) if self.inner is not None else False
+        if info.infeasibility > self.feasibility or not np.isfinite(info.objective):
+            return stop
+        if not np.isfinite(self.best) or info.objective < self.best - STALL_RELATIVE * abs(self.best):
+            self.since = info.iteration
+        self.best = min(self.best, info.objective)
+        if (info.iteration - self.since >= self.iterations
+                and info.objective <= self.best + STALL_BAND * abs(self.best)):
+            self.fired = info.iteration
+            return True
+        return stop
+
+
 @dataclass
 class StartOutcome:
     """One start: its name, the solution of its last phase (iterations and solve time summed
@@ -116,7 +154,8 @@ def near_start(options: SolverOptions, mu_init: float) -> SolverOptions:
 
 
 def descend(problem, surface, start: Solution, name: str, options: SolverOptions,
-            report, limited_memory_iterations: int, polish_mu_init: float) -> StartOutcome:
+            report, limited_memory_iterations: int, polish_mu_init: float,
+            stall: tuple[int, float] | None = None) -> StartOutcome:
     """Run one start's phases from `start` (already in the prediction's frame). The
     limited-memory phase stops after limited_memory_iterations; the exact phase starts from
     its primal-dual point whether or not it converged (at 1.8 m/s, 50 intervals: from an
@@ -126,7 +165,9 @@ def descend(problem, surface, start: Solution, name: str, options: SolverOptions
     with its multipliers: gait_prediction.to_surface). At 1.2 m/s, 50
     intervals, from one limited-memory point (2026-12-16), the polish reached 0.0363 with
     mu_init 1e-4, 0.01621 with 1e-6 (74 iterations), 0.01370 with 1e-7 (160) and 0.01371 with
-    1e-8 (272): a small barrier keeps the descent in the limited-memory phase's basin."""
+    1e-8 (272): a small barrier keeps the descent in the limited-memory phase's basin.
+    stall = (iterations, feasibility): the exact phase also stops when it stalls (StallWatch),
+    its status then STALLED; None: it runs until IPOPT stops it."""
     outcome = StartOutcome(name, start, [])
     if name.endswith(LIMITED_MEMORY_SUFFIX):
         lm = replace(options, max_iter=int(limited_memory_iterations),
@@ -135,7 +176,19 @@ def descend(problem, surface, start: Solution, name: str, options: SolverOptions
     exact = options
     if problem.transcription.warm_multipliers(outcome.solution) is not None:
         exact = barrier_from(options, polish_mu_init)
-    outcome.run_phase("exact Hessian", problem, surface, outcome.solution, exact, report)
+    if stall is None:
+        outcome.run_phase("exact Hessian", problem, surface, outcome.solution, exact, report)
+        return outcome
+    watches = []
+
+    def watched(stage):
+        watches.append(StallWatch(report(stage) if report else None, *stall))
+        return watches[-1]
+
+    solution = outcome.run_phase("exact Hessian", problem, surface, outcome.solution, exact, watched)
+    if watches[-1].fired is not None:
+        solution.status = STALLED
+        outcome.phases[-1] = ("exact Hessian", STALLED, outcome.phases[-1][2])
     return outcome
 
 
