@@ -44,6 +44,9 @@ def main() -> None:
     base = GaitService.from_files(config=args.config, intervals=args.intervals)
     if args.warm_levels == 1:
         base = base.with_settings(warm_coarse_intervals=0)
+    elif base.settings.warm_coarse_mesh is None:
+        raise SystemExit(f"{args.config}: --warm-levels 2 needs strategy.warm_coarse_intervals below --intervals "
+                         f"({args.intervals}), got {base.settings.warm_coarse_intervals}")
     if not base.settings.convexified_costs:
         raise SystemExit(f"{args.config}: strategy.convexified_costs is empty: nothing to compare")
     variants = {"convexified": base, "exact": base.with_settings(convexified_costs=())}
