@@ -145,6 +145,8 @@ def test_the_stall_watch_stops_a_cycle_and_not_a_descent():
     at a feasible iterate; the caller's own stop still stops it."""
     descent = [(1.0 - 1e-3 * k, 1e-6) for k in range(300)]
     assert _watched(StallWatch(None, 20, 1e-4), descent) is None
+    creeping = [(1.0 - 5e-5 * k, 1e-6) for k in range(300)]   # half the threshold an iteration: it adds up
+    assert _watched(StallWatch(None, 20, 1e-4), creeping) is None
     cycle = descent[:10] + [(0.991 + 5e-4 * (k % 2), 1e-3 if k % 3 == 0 else 1e-6) for k in range(200)]
     watch = StallWatch(None, 20, 1e-4)
     stopped = _watched(watch, cycle)

@@ -47,7 +47,7 @@ class StallWatch:
     """Progress callback of one IPOPT phase (wrapping `inner`, the caller's, which may be None)
     that asks IPOPT to stop once the descent has stalled: `iterations` iterations have passed
     since the lowest objective among feasible iterates (largest constraint violation at most
-    `feasibility`) last fell by STALL_RELATIVE of it, and the iterate is feasible and within
+    `feasibility`) last fell, in all, by STALL_RELATIVE of it, and the iterate is feasible and within
     STALL_BAND of that lowest. `fired`: the iteration it stopped at (None: it did not).
     Why: the human-like descents on the coarse mesh cycle near their optimum, the objective
     within 0.1 % for 1450 iterations, their NLP error above the acceptable level (README,
@@ -56,7 +56,8 @@ class StallWatch:
     inner: object
     iterations: int
     feasibility: float
-    best: float = np.inf
+    best: float = np.inf        # the lowest feasible objective so far
+    reference: float = np.inf   # ... when it last fell by STALL_RELATIVE (at iteration `since`)
     since: int = 0
     fired: int | None = None
 
@@ -65,9 +66,9 @@ class StallWatch:
         stop = bool(self.inner(info)) if self.inner is not None else False
         if info.infeasibility > self.feasibility or not np.isfinite(info.objective):
             return stop
-        if not np.isfinite(self.best) or info.objective < self.best - STALL_RELATIVE * abs(self.best):
-            self.since = info.iteration
         self.best = min(self.best, info.objective)
+        if not np.isfinite(self.reference) or self.best < self.reference - STALL_RELATIVE * abs(self.reference):
+            self.reference, self.since = self.best, info.iteration
         if (info.iteration - self.since >= self.iterations
                 and info.objective <= self.best + STALL_BAND * abs(self.best)):
             self.fired = info.iteration
