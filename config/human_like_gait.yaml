@@ -2,14 +2,14 @@
 # walking data"): laid over config/gait.yaml, so this file holds only what it changes.
 #   treadgait validate --config config/human_like_gait.yaml --out DIR
 #   treadgait predict --belt-speed 1.2 --config config/human_like_gait.yaml --out DIR
-# 2026-12-21 (fifth session), `treadgait validate`, 50 intervals, treadmill, cold, with config/gait.yaml's
+# 2026-12-21 (fifth and sixth sessions), `treadgait validate`, 50 intervals, treadmill, cold, with config/gait.yaml's
 # convexified cost Hessians: 41 of 52 measures within the bundled human ranges (config/gait.yaml: 38),
-# 9 of 13 speed trends the human way (6), RMSE to the reference motion hip / knee / ankle 4.3 / 3.3 /
+# 9 of 13 speed trends the human way (6), RMSE to the reference motion hip / knee / ankle 4.0 / 3.2 /
 # 2.2 deg (4.4 / 6.8 / 7.1; the paper 5.5 / 6.5 / 8.5), first vertical GRF peak 1.28 BW at 1.2 m/s
 # (1.56), step 0.613 -> 0.689 m from 1.2 to 1.8 m/s at 118 -> 157 steps a minute, within people's
-# ranges at every speed (README, "Human walking data"). Its solves take longer: 287-1807 IPOPT
-# iterations cold (the default's 270-310), and warm steps of hundreds (the default's 23 + 12), so
-# config/gait.yaml stays the default.
+# ranges at every speed (README, "Human walking data"; sixth session, with coarse_stall_iterations).
+# Its solves take longer: 287-937 IPOPT iterations cold (the default's 270-310), and warm steps of
+# up to hundreds (1.2 -> 1.3 m/s: 79; the default's 23 + 12), so config/gait.yaml stays the default.
 # ROS parameter format. Angles deg, accelerations m/s^2.
 treadgait_gait:
   ros__parameters:
@@ -39,6 +39,12 @@ treadgait_gait:
                                                        # / 477 / 1848 and 2636 s, 1.8 m/s with its 20-interval search at the
                                                        # 1500-iteration limit, cycling at 0.3089), objectives within 0.06 %
     strategy:
+      coarse_stall_iterations: 100                     # the 20-interval searches at 1.326 and 1.8 m/s cycled to their 1500-
+                                                       # iteration limit within 0.1 % of their objective; stopped after 100
+                                                       # iterations without progress (config/gait.yaml), `validate` cold: 535 /
+                                                       # 287 / 499 / 937 iterations at 0.7 / 1.2 / 1.326 / 1.8 m/s (off: 535 / 287
+                                                       # / 1807 / 1742), objectives the same / the same / 0.9 % / 0.6 % lower,
+                                                       # the same 41 of 52 within; 300 iterations: 1.8 m/s 605, 1.326 m/s over 900
       warm_coarse_intervals: 0                         # one-level warm starts: on 10 intervals these settings' optima do not
                                                        # converge (1.8 m/s: 1500 iterations at infeasibility 6e-4), and a
                                                        # two-level warm descent stalled there (1000+ iterations)
