@@ -9,7 +9,8 @@
 # (1.56), step 0.613 -> 0.689 m from 1.2 to 1.8 m/s at 118 -> 157 steps a minute, within people's
 # ranges at every speed (README, "Human walking data"; sixth session, with coarse_stall_iterations).
 # Its solves take longer: 287-937 IPOPT iterations cold (the default's 270-310), and warm steps of
-# up to hundreds (1.2 -> 1.3 m/s: 79; the default's 23 + 12), so config/gait.yaml stays the default.
+# up to hundreds (from 1.2 m/s: 1.3 in 79, 1.8 in 420, 0.7 in 212; the default's 23 + 12), so config/gait.yaml
+# stays the default.
 # ROS parameter format. Angles deg, accelerations m/s^2.
 treadgait_gait:
   ros__parameters:
