@@ -377,10 +377,9 @@ class GaitPredictor:
             # without (near_start). IPOPT's warm-start barrier (1e-6) or its defaults moved the
             # human-like optima off first: 1.2 -> 1.3 m/s warm, 267 polishing iterations against 6
             moved = to_surface(half, self.model, self.structure, surface)
-            polish = barrier_from(self.options, self.settings.polish_mu_init)
             if not half.success:
                 moved.multipliers = {}
-                polish = near_start(self.options, self.settings.polish_mu_init)
+            polish = (barrier_from if half.success else near_start)(self.options, self.settings.polish_mu_init)
             half = chosen.run_phase(f"{surface.kind} frame", self.problem(ProblemKind.PREDICTIVE, surface.kind,
                                                                           graded=graded),
                                     surface, moved, polish, report)

@@ -22,7 +22,8 @@ the same answer.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -53,13 +54,13 @@ class StallWatch:
     within 0.1 % for 1450 iterations, their NLP error above the acceptable level (README,
     known limits)."""
 
-    inner: object
+    inner: Callable | None
     iterations: int
     feasibility: float
-    best: float = np.inf        # the lowest feasible objective so far
-    reference: float = np.inf   # ... when it last fell by STALL_RELATIVE (at iteration `since`)
-    since: int = 0
-    fired: int | None = None
+    best: float = field(default=np.inf, init=False)        # the lowest feasible objective so far
+    reference: float = field(default=np.inf, init=False)   # ... when it last fell by STALL_RELATIVE (at `since`)
+    since: int = field(default=0, init=False)
+    fired: int | None = field(default=None, init=False)
 
     def __call__(self, info) -> bool:
         """True to stop IPOPT: when the caller's callback says so, or the descent has stalled."""
@@ -89,12 +90,17 @@ class StartOutcome:
     coarse: Solution | None = None   # a two-level start's coarse optimum (two_level_descend)
 
     def run_phase(self, phase: str, problem, surface, start: Solution, options: SolverOptions,
-                  report) -> Solution:
+                  report, stall: tuple[int, float] | None = None) -> Solution:
         """Solve `problem` from `start` as this start's next phase; its solution becomes this
-        start's, with the iterations and solve time of all phases so far."""
+        start's, with the iterations and solve time of all phases so far. stall = (iterations,
+        feasibility): the phase also stops when it stalls (StallWatch), its status then STALLED."""
         before = (sum(p[2] for p in self.phases),
                   self.solution.solve_time_s if self.phases else 0.0)
-        solution = problem.solve(surface, start, options, report(f"predictive {self.start}: {phase}"))
+        callback = report(f"predictive {self.start}: {phase}")
+        watch = None if stall is None else StallWatch(callback, *stall)
+        solution = problem.solve(surface, start, options, callback if watch is None else watch)
+        if watch is not None and watch.fired is not None:
+            solution.status = STALLED
         self.phases.append((phase, solution.status, int(solution.iterations)))
         solution.iterations = int(before[0] + solution.iterations)
         solution.solve_time_s = float(before[1] + solution.solve_time_s)
@@ -167,8 +173,8 @@ def descend(problem, surface, start: Solution, name: str, options: SolverOptions
     intervals, from one limited-memory point (2026-12-16), the polish reached 0.0363 with
     mu_init 1e-4, 0.01621 with 1e-6 (74 iterations), 0.01370 with 1e-7 (160) and 0.01371 with
     1e-8 (272): a small barrier keeps the descent in the limited-memory phase's basin.
-    stall = (iterations, feasibility): the exact phase also stops when it stalls (StallWatch),
-    its status then STALLED; None: it runs until IPOPT stops it."""
+    stall = (iterations, feasibility): the exact phase also stops when it stalls (run_phase);
+    None: it runs until IPOPT stops it."""
     outcome = StartOutcome(name, start, [])
     if name.endswith(LIMITED_MEMORY_SUFFIX):
         lm = replace(options, max_iter=int(limited_memory_iterations),
@@ -177,19 +183,7 @@ def descend(problem, surface, start: Solution, name: str, options: SolverOptions
     exact = options
     if problem.transcription.warm_multipliers(outcome.solution) is not None:
         exact = barrier_from(options, polish_mu_init)
-    if stall is None:
-        outcome.run_phase("exact Hessian", problem, surface, outcome.solution, exact, report)
-        return outcome
-    watches = []
-
-    def watched(stage):
-        watches.append(StallWatch(report(stage) if report else None, *stall))
-        return watches[-1]
-
-    solution = outcome.run_phase("exact Hessian", problem, surface, outcome.solution, exact, watched)
-    if watches[-1].fired is not None:
-        solution.status = STALLED
-        outcome.phases[-1] = ("exact Hessian", STALLED, outcome.phases[-1][2])
+    outcome.run_phase("exact Hessian", problem, surface, outcome.solution, exact, report, stall)
     return outcome
 
 
