@@ -1,6 +1,6 @@
 """Convexified cost Hessians beside exact ones: cold and warm predictions, in one process.
 
-    .venv/bin/python -m benchmarks.bench_convexified_hessian [--config human_like_gait.yaml]
+    .venv/bin/python -m benchmarks.bench_convexified_hessian [--config FILE]
         [--speed 1.2] [--to 1.3] [--intervals 50] [--warm-levels 1]
 
 With the settings of --config (laid over config/gait.yaml), twice: its strategy.convexified_costs
@@ -35,7 +35,7 @@ def timed(service: GaitService, speed: float, guess=None):
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--config", default="human_like_gait.yaml")
+    parser.add_argument("--config", default=None, help="gait settings laid over config/gait.yaml (default: none)")
     parser.add_argument("--speed", type=float, default=1.2)
     parser.add_argument("--to", type=float, default=1.3)
     parser.add_argument("--intervals", type=int, default=50)

@@ -25,7 +25,7 @@ def main() -> None:
     parser.add_argument("--scheme", default=None)
     args = parser.parse_args()
     base = load_gait_settings().with_overrides(scheme=args.scheme)
-    model = load_model(base.model_file)
+    model = load_model(base.model_file, switch_width=base.conditional_switch_width)
     surface = Surface("treadmill", args.speed)
     results, guess = {}, None
     for n in sorted(args.intervals):

@@ -4,7 +4,8 @@
         [--speed 1.2] [--skip-moco] [--ours-report FILE] [--moco-result FILE] [--work DIR] [--out FILE]
 
 Overground for both (Moco's treadmill variant does not track, see benchmarks/README.md), with
-config/gait.yaml's settings at this mesh, scheme and tolerance (WORK/settings.yaml):
+config/gait.yaml's settings with config/paper_gait.yaml (Moco's example's bounds and cost) at this
+mesh, scheme and tolerance (WORK/settings.yaml):
 1. `treadgait compile` of those settings, timed apart (once per machine; instant when done);
 2. ours: one cold `treadgait predict --overground` process of this checkout at `speed`, one
    evaluation thread, timed to its end: model load, builds, the strategy's start from the
@@ -44,6 +45,7 @@ from treadgait_ros.oracle.runner import clean_env, opensim_python
 from treadgait_ros.problems.gait_prediction import JOINT_ANGLES, GaitPredictor
 from treadgait_ros.problems.gait_settings import load_gait_settings
 from treadgait_ros.problems.surface import Surface
+from treadgait_ros.settings import config_dir, load_parameters
 from treadgait_ros.sweeps.sweep_config import GAIT_NODE, gait_parameters
 
 MOCO_SCRIPT = Path(__file__).with_name("moco_predict.py")
@@ -217,12 +219,13 @@ def main(argv=None) -> int:
     work = Path(args.work or tempfile.mkdtemp(prefix="bench_predict_")).resolve()
     work.mkdir(parents=True, exist_ok=True)
 
-    params = gait_parameters({"intervals": args.intervals, "scheme": args.scheme, "tolerance": TOLERANCE,
+    paper = load_parameters(config_dir() / "paper_gait.yaml", GAIT_NODE)   # Moco's example's problem
+    params = gait_parameters({**paper, "intervals": args.intervals, "scheme": args.scheme, "tolerance": TOLERANCE,
                               "constraint_tolerance": TOLERANCE}, None)
     config = work / "settings.yaml"
     config.write_text(yaml.safe_dump({GAIT_NODE: {"ros__parameters": params}}))
     settings = load_gait_settings(params)
-    model = load_model(settings.model_file)
+    model = load_model(settings.model_file, switch_width=settings.conditional_switch_width)
     report = {"machine": machine(), "intervals": args.intervals, "scheme": args.scheme,
               "tolerance": TOLERANCE, "surface": "overground", "speed_mps": args.speed, "threads": THREADS}
     if args.ours_report:

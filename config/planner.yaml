@@ -2,7 +2,7 @@
 /**/planner:   # any namespace: `-r __ns:=/lab1` keeps these settings
   ros__parameters:
     gait_config: ""                # gait settings YAML (node treadgait_gait) laid over config/gait.yaml (only what it
-                                   # changes, e.g. human_like_gait.yaml); empty: config/gait.yaml
+                                   # changes, e.g. paper_gait.yaml); empty: config/gait.yaml
     model_file: ""                 # .osim, a path or under treadgait_ros/data; empty: gait.yaml's
     model_edits: ""                # model edits YAML (see model_edits_example.yaml); empty: none
     # intervals, tolerance and speed_limits ([lo, hi] m/s; commands outside are rejected) default to

@@ -1,7 +1,10 @@
 # `treadgait study`: the paper's runs (Methods, Results). ROS parameter format. Speeds m/s, times s.
-# The gait problems themselves come from config/gait.yaml; these values replace or add to it.
+# The gait problems come from config/gait.yaml with the files of gait_config laid over it; these
+# values replace or add to those.
 treadgait_study:
   ros__parameters:
+    gait_config: [paper_gait.yaml]      # gait settings files laid over config/gait.yaml in order (a path, or a
+                                        # file of config/): the paper's bounds and cost, so that it reproduces the paper
     belt_speeds: [0.7, 1.2, 1.8]        # slow, comfortable and fast belts of the paper
     comfortable_speed: 1.2              # one of belt_speeds: solved first (the others continue
                                         # from it), tracked vs predicted, and overground (Fig. 5)

@@ -13,6 +13,7 @@ from treadgait_ros.models import load_model
 from treadgait_ros.problems.gait_prediction import GaitPredictor
 from treadgait_ros.problems.surface import Surface
 from treadgait_ros.problems.gait_settings import load_gait_settings
+from treadgait_ros.settings import layered_parameters
 
 REPO = Path(__file__).resolve().parents[1]
 # no background compiles of every problem the suite builds (test_compiled_functions turns them on)
@@ -59,12 +60,28 @@ def shared() -> Path:
     return path
 
 
+def paper_settings():
+    """config/gait.yaml with config/paper_gait.yaml laid over it (the paper's bounds, effort alone)."""
+    return load_gait_settings(layered_parameters("paper_gait.yaml", "gait.yaml", "treadgait_gait"))
+
+
+@pytest.fixture(scope="session")
+def paper_gait():
+    """(settings, model, GaitResult) as coarse_gait, on the paper's problem (paper_settings):
+    the effort-only optimum that tests of the other cost terms start from."""
+    settings = paper_settings().with_overrides(intervals=COARSE_INTERVALS)
+    model = load_model(settings.model_file, switch_width=settings.conditional_switch_width)
+    result = GaitPredictor(model, settings).predict(Surface("treadmill", COARSE_SPEED))
+    assert result.measures["converged"], result.measures["status"]
+    return settings, model, result
+
+
 @pytest.fixture(scope="session")
 def coarse_gait():
     """(settings, model, GaitResult): treadmill at COARSE_SPEED m/s on COARSE_INTERVALS mesh
-    intervals, predicted from its tracking solution; converged."""
+    intervals with the default settings, predicted from its tracking solution; converged."""
     settings = load_gait_settings().with_overrides(intervals=COARSE_INTERVALS)
-    model = load_model(settings.model_file)
+    model = load_model(settings.model_file, switch_width=settings.conditional_switch_width)
     result = GaitPredictor(model, settings).predict(Surface("treadmill", COARSE_SPEED))
     assert result.measures["converged"], result.measures["status"]
     return settings, model, result

@@ -30,7 +30,8 @@ T0 = 1_700_000_000_000_000_000  # ns
 def solved(coarse_gait):
     """(model, GaitSolution fields) of one small solve."""
     settings, model, result = coarse_gait
-    return model, solution_fields(model, plan_from_result(result), model_id(settings.model_file))
+    name = model_id(settings.model_file, None, settings.conditional_switch_width)
+    return model, solution_fields(model, plan_from_result(result), name)
 
 
 def write_bag(path, fields_list, extra_topic=False, crashed=None):

@@ -1,12 +1,13 @@
 """The predictive objective's terms (config/gait.yaml `cost`): each is reported, they add up to
 the objective, a term's weight moves the optimum in its own direction (smoother, more
-economical), and bad weights are refused naming the value."""
+economical), and bad weights are refused naming the value. Each term is added to the paper's
+problem (config/paper_gait.yaml: effort alone), from its optimum (conftest's paper_gait)."""
 import re
 
 import numpy as np
 import pytest
 
-from conftest import COARSE_SPEED
+from conftest import COARSE_SPEED, paper_settings
 from treadgait_ros.errors import InputError
 from treadgait_ros.models.naming import speed_path, value_path
 from treadgait_ros.models import load_model
@@ -25,10 +26,10 @@ def _mean_square_acceleration(model, solution) -> float:
 
 
 @pytest.fixture(scope="module")
-def smooth(coarse_gait):
+def smooth(paper_gait):
     """The coarse treadmill prediction again with a heavy joint-acceleration term, from the
     effort-only optimum."""
-    settings, model, base = coarse_gait
+    settings, model, base = paper_gait
     settings = settings.with_overrides(cost_weights={"effort": 1.0, "joint_acceleration": 1e-5})
     result = GaitPredictor(model, settings).predict(Surface("treadmill", COARSE_SPEED), base.half)
     assert result.measures["converged"], result.measures["status"]
@@ -53,10 +54,10 @@ def test_an_acceleration_weight_makes_the_gait_smoother_and_costs_effort(smooth)
 
 
 @pytest.fixture(scope="module")
-def economical(coarse_gait):
+def economical(paper_gait):
     """The coarse treadmill prediction again with the metabolic energy term, from the
     effort-only optimum."""
-    settings, model, base = coarse_gait
+    settings, model, base = paper_gait
     settings = settings.with_overrides(cost_weights={"effort": 1.0, "metabolic_energy": 0.1})
     result = GaitPredictor(model, settings).predict(Surface("treadmill", COARSE_SPEED), base.half)
     assert result.measures["converged"], result.measures["status"]
@@ -88,10 +89,10 @@ def _peak_trunk_excess(model, settings, solution) -> float:
 
 
 @pytest.fixture(scope="module")
-def steady(coarse_gait):
+def steady(paper_gait):
     """The coarse treadmill prediction again with a heavy trunk-stability term and a 0.25 g
     vertical limit, from the effort-only optimum."""
-    settings, model, base = coarse_gait
+    settings, model, base = paper_gait
     settings = settings.with_overrides(cost_weights={"effort": 1.0, "trunk_stability": 1.0},
                                        trunk_limits=(2.4516625, 2.4516625))
     result = GaitPredictor(model, settings).predict(Surface("treadmill", COARSE_SPEED), base.half)
@@ -115,8 +116,8 @@ def test_trunk_stability_costs_only_accelerations_beyond_its_limits():
     """Standing still costs nothing; the trunk accelerated upward at 10 m/s^2 (the pelvis'
     vertical acceleration, every joint still) costs the square of its excess over the 0.5 g
     limit, within the hinge's smoothing; the same downward costs the same."""
-    settings = load_gait_settings()
-    model = load_model(settings.model_file)
+    settings = paper_settings()
+    model = load_model(settings.model_file, switch_width=settings.conditional_switch_width)
     q = np.array([model.coordinate_default(c) for c in model.coordinate_names])
     zero = np.zeros(model.nq)
     assert float(trunk_acceleration_excess(model, settings, q, zero, zero)) < 1e-5
@@ -141,7 +142,8 @@ def test_trunk_limits_scale_with_speed():
     vertical = 0.5 * 9.80665
     for exponent, speed, limit in ((1.0, 1.2, vertical), (1.0, 1.8, 1.5 * vertical), (2.0, 2.4, 4 * vertical),
                                    (0.0, 2.4, vertical), (2.0, None, vertical)):
-        settings = load_gait_settings().with_overrides(trunk_speed_exponent=exponent, trunk_reference_speed=1.2)
+        settings = load_gait_settings().with_overrides(trunk_speed_exponent=exponent, trunk_reference_speed=1.2,
+                                                       trunk_limits=(0.25 * 9.80665, vertical))
         cost = float(trunk_acceleration_excess(model, settings, q, zero, up, speed))
         assert cost == pytest.approx(max(10.0 - limit, 0.0) ** 2, rel=1e-3, abs=1e-4), (exponent, speed)
 

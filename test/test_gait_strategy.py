@@ -10,7 +10,7 @@ from conftest import COARSE_INTERVALS, COARSE_SPEED
 from treadgait_ros.metrics.gait_cycle import ANGLES, curve_rmse
 from treadgait_ros.problems.gait_cycle import perturbed, reference_guess
 from treadgait_ros.planning import GaitService
-from treadgait_ros.problems.gait_prediction import GaitPredictor, to_surface
+from treadgait_ros.problems.gait_prediction import GaitPredictor, solver_options, to_surface
 from treadgait_ros.problems.gait_structure import gait_structure
 from treadgait_ros.models.naming import value_path
 from treadgait_ros.problems.surface import Surface
@@ -20,6 +20,8 @@ from treadgait_ros.problems.gait_strategy import (COLD_ORIGINS, STALLED, StallWa
                                                   first_starts, origin)
 from treadgait_ros.errors import InputError
 from treadgait_ros.models import load_model
+from treadgait_ros.models.paths import SWITCH_WIDTH
+from treadgait_ros.planning.cache import model_id
 from treadgait_ros.problems.gait_settings import load_gait_settings
 from treadgait_ros.settings import default_parameters
 
@@ -29,9 +31,12 @@ MANY_STARTS = ("reference_limited_memory", "tracking_limited_memory", "tracking"
 
 
 @pytest.fixture(scope="module")
-def many_starts(coarse_gait):
-    """(settings, result): the coarse treadmill prediction from four cold starts."""
-    settings, model, _ = coarse_gait
+def many_starts(paper_gait):
+    """(settings, result): the coarse treadmill prediction of the paper's problem from four cold
+    starts. The defaults' tracking does not converge on 8 intervals (1500 iterations, where it
+    takes 110 with 0.05 rad ramps, 260 with the paper's bounds and 89 on the 20 intervals cold
+    starts are solved on; README, known limits)."""
+    settings, model, _ = paper_gait
     settings = settings.with_overrides(starts=MANY_STARTS)
     return settings, GaitPredictor(model, settings).predict(Surface("treadmill", COARSE_SPEED))
 
@@ -113,7 +118,7 @@ def test_a_start_searched_on_a_coarse_mesh_ends_at_an_optimum_of_the_fine_one(re
     assert result.half.meta["intervals"] == FINE_INTERVALS
     assert m["iterations"] == sum(p["iterations"] for p in m["starts"][0]["phases"])
     assert result.tracking is None
-    predictor = GaitPredictor(load_model(settings.model_file), settings)
+    predictor = GaitPredictor(load_model(settings.model_file, switch_width=settings.conditional_switch_width), settings)
     again = predictor.problem("predictive", "treadmill").solve(result.surface, result.half, predictor.options)
     assert again.success and again.iterations <= 1
     assert again.objective == pytest.approx(m["objective"], rel=1e-6)
@@ -322,18 +327,20 @@ def test_a_guess_without_its_multipliers_descends_to_the_optimum_its_multipliers
 
 
 
-def test_an_acceptable_level_stops_a_descent_earlier_near_the_optimum(coarse_gait):
-    """acceptable_tolerance hands IPOPT its acceptable_* options: a warm descent (1.0 -> 1.3 m/s,
-    8 intervals, tolerance 1e-8) stops at "Solved_To_Acceptable_Level", a success, once its NLP
-    error has stayed under 1e-3 for 2 iterations with the constraints within
-    constraint_tolerance: in fewer iterations than the full solve, at nearly its optimum."""
-    settings, model, base = coarse_gait
+def test_an_acceptable_level_stops_a_descent_earlier_near_the_optimum(paper_gait):
+    """acceptable_tolerance hands IPOPT its acceptable_* options (0: none): a warm descent of the
+    paper's problem (1.0 -> 1.3 m/s, 8 intervals, tolerance 1e-8) stops at
+    "Solved_To_Acceptable_Level", a success, once its NLP error has stayed under 1e-3 for 2
+    iterations with the constraints within constraint_tolerance: in fewer iterations than the
+    full solve, at nearly its optimum."""
+    settings, model, base = paper_gait
     surface = Surface("treadmill", COARSE_SPEED * 1.3)
     tight = settings.with_overrides(warm_coarse_intervals=0, tolerance=1e-8)
     full = GaitPredictor(model, tight).predict(surface, base.half)
     predictor = GaitPredictor(model, tight.with_overrides(acceptable_tolerance=1e-3, acceptable_iterations=2))
     assert predictor.options.extra["acceptable_constr_viol_tol"] == settings.constraint_tolerance
-    assert "acceptable_tol" not in GaitPredictor(model, settings).options.extra   # off by default
+    assert "acceptable_tol" not in GaitPredictor(model, settings).options.extra   # off in paper_gait.yaml
+    assert solver_options(load_gait_settings()).extra["acceptable_tol"] == 2e-3   # the defaults' level
     early = predictor.predict(surface, base.half)
     assert full.measures["starts"][0]["phases"][0]["status"] == "Solve_Succeeded"
     assert early.measures["starts"][0]["phases"][0]["status"] == "Solved_To_Acceptable_Level"
@@ -409,29 +416,35 @@ def test_a_two_level_warm_start_reaches_the_one_level_optimum(two_level):
 
 def test_the_conditional_switch_width_is_the_models(coarse_gait):
     """conditional_switch_width (config/gait.yaml) is the ramp the service's model is built
-    with and part of the model's name; a model of another width is refused by the predictor
-    with both values; a width that is not positive names itself."""
+    with and part of the model's name (unless it is the models' own, paths.SWITCH_WIDTH); a
+    model of another width is refused by the predictor with both values; a width that is not
+    positive names itself."""
     settings, model, _ = coarse_gait
-    wide = GaitService(settings.with_overrides(conditional_switch_width=0.1))
-    assert wide.model.switch_width == 0.1 and {w for *_, w in wide.model.conditional_switches()} == {0.1}
+    width = settings.conditional_switch_width
+    wide = GaitService(settings.with_overrides(conditional_switch_width=0.2))
+    assert wide.model.switch_width == 0.2 and {w for *_, w in wide.model.conditional_switches()} == {0.2}
     default = GaitService(settings, model=model)
-    assert wide.model_id == default.model_id + "+switch@0.1"
-    assert default.with_settings(conditional_switch_width=0.1).model.switch_width == 0.1
-    with pytest.raises(InputError, match=re.escape("ramp over 0.05, the settings' conditional_switch_width is 0.1")):
-        GaitPredictor(model, settings.with_overrides(conditional_switch_width=0.1))
+    assert wide.model_id == model_id(settings.model_file) + "+switch@0.2"
+    assert default.model_id == model_id(settings.model_file, None, width)
+    assert GaitService(settings.with_overrides(conditional_switch_width=SWITCH_WIDTH)).model_id == \
+        model_id(settings.model_file)
+    assert default.with_settings(conditional_switch_width=0.2).model.switch_width == 0.2
+    with pytest.raises(InputError, match=re.escape(f"ramp over {width!r}, the settings' conditional_switch_width is 0.2")):
+        GaitPredictor(model, settings.with_overrides(conditional_switch_width=0.2))
     params = default_parameters("gait.yaml", "treadgait_gait")
     with pytest.raises(InputError, match=re.escape("conditional_switch_width must be positive, got 0.0")):
         load_gait_settings({**params, "conditional_switch_width": 0.0})
 
 
-def test_an_exact_finish_ends_a_convexified_prediction_that_otherwise_cycles(coarse_gait):
-    """With a convexified metabolic term (weight 0.1), the warm prediction at 1.1 m/s cycles
+def test_an_exact_finish_ends_a_convexified_prediction_that_otherwise_cycles(paper_gait):
+    """With a convexified metabolic term (weight 0.1) on the paper's problem (effort alone,
+    Moco's bounds, no acceptable level), the warm prediction at 1.1 m/s cycles
     near its optimum: the convexified descent alone had not converged after 1500 iterations
     (2026-12-21). With exact_finish_tolerance 1e-2 it stops at that NLP error and the exact
     Hessian finishes (measured: 92 + 48 iterations): it converges, its phases list both IPOPT
     runs (the polish in the treadmill frame the exact one alone), and the descent alone, given
     twice its iterations, has not converged."""
-    settings, model, base = coarse_gait
+    settings, model, base = paper_gait
     metabolic = settings.with_overrides(cost_weights={**settings.cost_weights, "metabolic_energy": 0.1})
     finished = GaitPredictor(model, metabolic.with_overrides(exact_finish_tolerance=1e-2)).predict(
         Surface("treadmill", 1.1), base.half)

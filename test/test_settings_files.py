@@ -1,6 +1,6 @@
 """Settings files are laid over the package's config/ files key by key: a file holds only what it
 changes, a full copy changes nothing, and a key the package's file lacks is an error naming it
-and the file. The shipped human-like settings change exactly the bounds and costs they say."""
+and the file. The shipped paper settings change exactly the bounds and costs they say."""
 import re
 from dataclasses import fields
 
@@ -8,6 +8,7 @@ import pytest
 import yaml
 
 from treadgait_ros.errors import InputError
+from treadgait_ros.models.paths import SWITCH_WIDTH
 from treadgait_ros.problems.gait_settings import load_gait_settings
 from treadgait_ros.settings import config_dir, layered_parameters
 from treadgait_ros.studies.study_settings import load_study_settings
@@ -52,9 +53,9 @@ def test_the_cli_takes_config_more_than_once(tmp_path):
     from treadgait_ros.cli.main import build_parser
     extra = _write(tmp_path / "bounds.yaml", "treadgait_gait", {"step_time_bounds": [0.39, 0.41]})
     args = build_parser().parse_args(["predict", "--belt-speed", "1.8", "--out", str(tmp_path / "o"),
-                                      "--config", "human_like_gait.yaml", "--config", str(extra)])
+                                      "--config", "paper_gait.yaml", "--config", str(extra)])
     settings = load_gait_settings(layered_parameters(args.config, *GAIT))
-    assert settings.step_time_bounds == (0.39, 0.41) and settings.cost_weights["metabolic_energy"] == 0.1
+    assert settings.step_time_bounds == (0.39, 0.41) and settings.cost_weights["metabolic_energy"] == 0.0
 
 
 def test_a_full_copy_changes_nothing(tmp_path):
@@ -94,21 +95,25 @@ def test_a_partial_study_file(tmp_path):
     assert study.step_time_bounds == load_study_settings().step_time_bounds
 
 
-def test_the_human_like_settings_change_bounds_costs_trunk_limits_and_ramps(tmp_path, monkeypatch):
-    """Named as they are in config/, from any folder."""
+def test_the_paper_settings_change_bounds_costs_trunk_limits_and_ramps(tmp_path, monkeypatch):
+    """Named as they are in config/, from any folder: the paper's problem (Moco's example's bounds,
+    effort alone) beside the defaults' anatomical ranges and richer cost."""
     monkeypatch.chdir(tmp_path)
     default = load_gait_settings()
-    settings = load_gait_settings(layered_parameters("human_like_gait.yaml", *GAIT))
-    assert settings == load_gait_settings(layered_parameters(config_dir() / "human_like_gait.yaml", *GAIT))
+    settings = load_gait_settings(layered_parameters("paper_gait.yaml", *GAIT))
+    assert settings == load_gait_settings(layered_parameters(config_dir() / "paper_gait.yaml", *GAIT))
     assert _changed(settings, default) == {"bounds", "cost_weights", "trunk_limits", "conditional_switch_width",
                                            "acceptable_tolerance", "warm_coarse_intervals", "coarse_stall_iterations",
                                            "trunk_speed_exponent"}
-    assert settings.bounds["knee_angle_r"] == (-135.0, 0.0) and settings.bounds["hip_flexion_l"] == (-30.0, 120.0)
+    assert default.bounds["knee_angle_r"] == (-135.0, 0.0) and default.bounds["hip_flexion_l"] == (-30.0, 120.0)
+    assert settings.bounds["knee_angle_r"] == (-50.0, 0.0) and settings.bounds["hip_flexion_l"] == (-10.0, 60.0)
     assert settings.bounds["lumbar"] == default.bounds["lumbar"]
-    assert settings.cost_weights == {**default.cost_weights, "metabolic_energy": 0.1, "trunk_stability": 1.0,
-                                     "joint_acceleration": 2e-5}
-    assert settings.trunk_limits == pytest.approx((0.25 * 9.80665, 0.25 * 9.80665))
-    assert settings.trunk_speed_exponent == 2.0 and settings.trunk_reference_speed == 1.2
+    assert default.cost_weights == {**settings.cost_weights, "metabolic_energy": 0.1, "trunk_stability": 1.0,
+                                    "joint_acceleration": 2e-5}
+    assert [term for term, weight in settings.cost_weights.items() if weight] == ["effort"]
+    assert default.trunk_limits == pytest.approx((0.25 * 9.80665, 0.25 * 9.80665))
+    assert default.trunk_speed_exponent == 2.0 and default.trunk_reference_speed == 1.2
+    assert settings.conditional_switch_width == SWITCH_WIDTH
 
 
 @pytest.mark.parametrize("value", [["metabolic"], "metabolic_energy"])

@@ -11,7 +11,7 @@ import pytest
 from treadgait_ros.errors import InputError
 from treadgait_ros.planning import GaitService
 from treadgait_ros.problems.gait_settings import load_gait_settings
-from treadgait_ros.settings import default_parameters
+from treadgait_ros.settings import default_parameters, layered_parameters
 from treadgait_ros.problems.surface import Surface, SurfaceKind
 from treadgait_ros.collocation.solver import IterationInfo
 from treadgait_ros.studies.paper_study import descended_cleanly, predict_from_neighbour, run_study
@@ -76,9 +76,9 @@ def test_report_says_which_step_times_sit_on_their_bounds(study):
     hip = data["treadmill"]
     rises = hip["1.8"]["peak_hip_extension_deg"] > hip["0.7"]["peak_hip_extension_deg"]
     assert ("- **Hip extension rises with speed" in report) == rises
-    bounds = load_gait_settings().bounds     # deg, as in config/gait.yaml
+    bounds = load_study_settings().gait_settings().bounds     # deg, as in config/paper_gait.yaml
     tilt = bounds["pelvis_tilt"]
-    assert f"(bounds [{tilt[0]:.3g}, {tilt[1]:.3g}] deg, config/gait.yaml)" in report
+    assert f"(bounds [{tilt[0]:.3g}, {tilt[1]:.3g}] deg, config/study.yaml gait_config)" in report
     assert f"Our hip bound ({-bounds['hip_flexion_r'][0]:.3g} deg of extension)" in report
 
 
@@ -88,10 +88,13 @@ def test_report_says_which_step_times_sit_on_their_bounds(study):
 def test_study_settings_give_the_papers_speeds_and_step_time_bounds():
     study = load_study_settings()
     assert study.belt_speeds == (0.7, 1.2, 1.8) and study.comfortable_speed == 1.2
-    gait = load_gait_settings()
-    settings = study.gait_settings(gait)
-    assert settings.step_time_bounds == (0.4, 0.6) != gait.step_time_bounds
-    assert settings.intervals == gait.intervals and settings.bounds == gait.bounds
+    paper = load_gait_settings(layered_parameters("paper_gait.yaml", "gait.yaml", "treadgait_gait"))
+    settings = study.gait_settings()
+    assert study.gait_config == ("paper_gait.yaml",)
+    assert settings.step_time_bounds == (0.4, 0.6) != paper.step_time_bounds
+    assert settings == paper.with_overrides(step_time_bounds=(0.4, 0.6))
+    assert settings.bounds != load_gait_settings().bounds   # the paper's, not the defaults' anatomical ones
+    assert study.gait_settings(intervals=12).intervals == 12
 
 
 @pytest.mark.parametrize("key, value, named", [
@@ -103,6 +106,8 @@ def test_study_settings_give_the_papers_speeds_and_step_time_bounds():
     ("step_time_bounds", [0.0, 0.4], "[0.0, 0.4]"),
     ("warm_max_iterations", 0, "got 0"),
     ("warm_max_iterations", 2.5, "2.5"),
+    ("gait_config", "paper_gait.yaml", "'paper_gait.yaml'"),
+    ("gait_config", [""], "['']"),
 ])
 def test_bad_study_settings_name_the_value(key, value, named):
     params = dict(default_parameters("study.yaml", "treadgait_study"), **{key: value})
@@ -114,7 +119,7 @@ def test_bad_study_settings_name_the_value(key, value, named):
 def test_study_speed_outside_the_gait_limits_is_refused_before_any_solve():
     params = dict(default_parameters("study.yaml", "treadgait_study"), belt_speeds=[0.7, 1.2, 2.6])
     study = load_study_settings(params)
-    service = GaitService(study.gait_settings(load_gait_settings()))
+    service = GaitService(study.gait_settings())
     with pytest.raises(InputError, match="study belt speed 2.6"):
         run_study(None, None, service, study)   # no block motion either: the speeds come first
 

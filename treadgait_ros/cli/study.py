@@ -8,7 +8,6 @@ from treadgait_ros.cli.progress import print_progress
 from treadgait_ros.models import load_model
 from treadgait_ros.planning import GaitService
 from treadgait_ros.problems.block_motions import load_block_study
-from treadgait_ros.problems.gait_settings import load_gait_settings
 from treadgait_ros.reports.study_report import write_study
 from treadgait_ros.settings import layered_parameters
 from treadgait_ros.studies.paper_study import run_study
@@ -20,9 +19,9 @@ def add_parser(subparsers) -> None:
     p = subparsers.add_parser("study", help="block, tracking, three belt speeds, overground, report",
                               description=__doc__)
     p.add_argument("--out", required=True, type=Path, help="output folder (created)")
-    p.add_argument("--intervals", type=int, default=None, help="gait mesh intervals (default config/gait.yaml)")
+    p.add_argument("--intervals", type=int, default=None, help="gait mesh intervals (default the study's gait settings')")
     p.add_argument("--config", type=Path, action="append", default=None,
-                   help="study settings YAML laid over config/study.yaml (belt speeds, step-time bounds; only what it "
+                   help="study settings YAML laid over config/study.yaml (belt speeds, gait_config, step-time bounds; only what it "
                         "changes); repeat to lay several in order")
     p.set_defaults(func=run)
 
@@ -30,7 +29,7 @@ def add_parser(subparsers) -> None:
 def run(args) -> int:
     """Run the study and write report.md; exit 1 when any solve did not converge."""
     study = load_study_settings(layered_parameters(args.config, "study.yaml", "treadgait_study"))
-    service = GaitService(study.gait_settings(load_gait_settings().with_overrides(intervals=args.intervals)))
+    service = GaitService(study.gait_settings(args.intervals))
     block_study = load_block_study()
     out = output_dir(args.out)
     block_model = load_model(block_study.model_file)

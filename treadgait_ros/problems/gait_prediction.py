@@ -397,7 +397,7 @@ class GaitPredictor:
         if frame.kind != surface.kind:
             # polished where it is, at polish_mu_init: with its multipliers when it converged, else
             # without (near_start). IPOPT's warm-start barrier (1e-6) or its defaults moved the
-            # human-like optima off first: 1.2 -> 1.3 m/s warm, 267 polishing iterations against 6
+            # optima of the default costs off first: 1.2 -> 1.3 m/s warm, 267 polishing iterations against 6
             moved = to_surface(half, self.model, self.structure, surface)
             if not half.success:
                 moved.multipliers = {}

@@ -50,7 +50,7 @@ class StallWatch:
     since the lowest objective among feasible iterates (largest constraint violation at most
     `feasibility`) last fell, in all, by STALL_RELATIVE of it, and the iterate is feasible and within
     STALL_BAND of that lowest. `fired`: the iteration it stopped at (None: it did not).
-    Why: the human-like descents on the coarse mesh cycle near their optimum, the objective
+    Why: the default costs' descents on the coarse mesh cycled near their optimum, the objective
     within 0.1 % for 1450 iterations, their NLP error above the acceptable level (README,
     known limits)."""
 

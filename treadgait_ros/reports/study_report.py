@@ -108,7 +108,7 @@ def render(r: StudyResult, settings) -> str:
     lines += ["", "Hip extension is OpenSim's hip angle (femur to pelvis); thigh extension is the "
               "femur's angle behind the vertical (pelvis tilt plus hip flexion). The reference gait "
               "of Falisse et al. never extends the hip past the pelvis either (its least hip flexion "
-              "is +0.8 deg with the pelvis tilted 15 deg), and our bounds (config/gait.yaml, from Moco's "
+              "is +0.8 deg with the pelvis tilted 15 deg), and our bounds (config/study.yaml gait_config, from Moco's "
               f"example) stop the hip at {_most_hip_extension(settings):.3g} deg of "
               f"extension, so the paper's {PAPER['treadmill_by_speed']['peak_hip_extension_deg'][1.8]} deg "
               "at 1.8 m/s is most likely a thigh-like angle.", "",
@@ -240,7 +240,7 @@ def hip_statement(r: StudyResult, settings) -> str:
              if most_extension < paper_peak else
              f"Our hip bound ({most_extension:.3g} deg of extension) admits the paper's {paper_peak} deg.")
     return (f"{head} Ours is OpenSim's hip_flexion (pelvis to femur), negated: {listing}. Least "
-            f"pelvis tilt: {tilt} (bounds [{tilt_lo:.3g}, {tilt_hi:.3g}] deg, config/gait.yaml). {bound}")
+            f"pelvis tilt: {tilt} (bounds [{tilt_lo:.3g}, {tilt_hi:.3g}] deg, config/study.yaml gait_config). {bound}")
 
 
 def step_time_statement(r: StudyResult, settings) -> str:
