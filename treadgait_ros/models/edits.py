@@ -26,7 +26,7 @@ from treadgait_ros.models.spec import ModelSpec
 
 YAML_NODE = "model_edits"
 SCALE_MAPS = ("muscle_force_scale", "contact_stiffness_scale", "contact_dissipation_scale")
-OTHER_KEYS = ("mass_scale", "compliant_tendons", "tendon_strain")
+EDIT_KEYS = ("mass_scale", "compliant_tendons", "tendon_strain", *SCALE_MAPS)   # every key of the format
 MAX_TENDON_STRAIN = 0.2   # of the slack length; measured tendons stretch 2-10 % at max isometric force
 
 
@@ -89,10 +89,10 @@ class ModelEdits:
         params = (data.get(YAML_NODE) or {}).get("ros__parameters") if isinstance(data, dict) else None
         if not isinstance(params, dict):
             raise InputError(f"{path}: expected '{YAML_NODE}: {{ros__parameters: {{...}}}}'")
-        unknown = set(params) - {*OTHER_KEYS, *SCALE_MAPS}
+        unknown = set(params) - set(EDIT_KEYS)
         if unknown:
             raise InputError(f"{path}: unknown model edit(s) {sorted(unknown)} "
-                             f"(known: {', '.join(OTHER_KEYS + SCALE_MAPS)})")
+                             f"(known: {', '.join(EDIT_KEYS)})")
         return cls(mass_scale=params.get("mass_scale", 1.0),
                    compliant_tendons=params.get("compliant_tendons") or (),
                    tendon_strain=params.get("tendon_strain") or {},

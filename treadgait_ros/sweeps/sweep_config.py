@@ -24,7 +24,7 @@ from pathlib import Path
 
 from treadgait_ros.errors import InputError
 from treadgait_ros.models import ModelEdits
-from treadgait_ros.models.edits import OTHER_KEYS, SCALE_MAPS
+from treadgait_ros.models.edits import EDIT_KEYS, SCALE_MAPS
 from treadgait_ros.models.spec import ModelSpec
 from treadgait_ros.models.osim_reader import read_osim
 from treadgait_ros.planning import GaitService
@@ -101,10 +101,10 @@ def _expand(scales: dict, groups: dict, where: str) -> dict:
 def _named_edit(name: str, spec: dict, groups: dict) -> ModelEdits:
     """One named edit of a sweep (the model-edits format, muscle groups allowed); InputError
     naming a key that format does not have."""
-    unknown = sorted(set(spec) - {*OTHER_KEYS, *SCALE_MAPS})
+    unknown = sorted(set(spec) - set(EDIT_KEYS))
     if unknown:
         raise InputError(f"sweep edits.{name}: unknown key(s) {unknown} "
-                         f"(known: {', '.join(OTHER_KEYS + SCALE_MAPS)})")
+                         f"(known: {', '.join(EDIT_KEYS)})")
     tendons = spec.get("compliant_tendons") or []
     if not isinstance(tendons, (list, tuple)):
         raise InputError(f"sweep edits.{name}.compliant_tendons must be a list of muscles or groups "
