@@ -113,6 +113,12 @@ treadgait_gait:
                                                        # objective; `validate` cold (2026-12-21, before the exact finish): 535 /
                                                        # 287 / 499 / 937 iterations at 0.7 / 1.2 / 1.326 / 1.8 m/s (off: 535 /
                                                        # 287 / 1807 / 1742), objectives the same / the same / 0.9 % / 0.6 % lower
+      warm_stall_iterations: 100                       # > 0: a warm start's descent with convexified cost Hessians that has
+                                                       # not lowered its feasible objective by 1e-4 of itself for this many
+                                                       # iterations hands over to the exact finish (exact_finish_tolerance)
+                                                       # as if it had reached that NLP error (its IPOPT run's status then
+                                                       # Stopped_Stalled; 0: off). The planner's 1.2 -> 1.8 m/s step cycled
+                                                       # feasible past 525 iterations (2026-12-22), its NLP error above 2e-3
       refine_mu_init: 1.0e-8                           # IPOPT's first barrier parameter of that refinement (no multipliers carry
                                                        # over a mesh change). 1.2 m/s from 20 intervals: 1e-7 -> 0.013715,
                                                        # 3e-8 -> 0.013515, 1e-8 -> 0.013460, 1e-9 -> 0.013437 (56 iterations);

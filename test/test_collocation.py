@@ -1,4 +1,6 @@
 """The collocation core reaches known answers and converges at the order each scheme promises."""
+from dataclasses import replace
+
 import casadi as ca
 import numpy as np
 import pytest
@@ -390,6 +392,25 @@ def test_an_exact_finish_reaches_the_optimum_and_says_how():
     assert seen == sorted(seen) and len(seen) == len(set(seen))   # one count over both runs
     plain = solve(bumpy_problem(False), Method("radau", 8), options=SolverOptions(tol=1e-10, exact_finish_tol=1e-2))
     assert "hessian_phases" not in plain.meta and plain.iterations == reference.iterations
+
+
+def test_a_stalled_convexified_descent_hands_over_to_the_exact_finish():
+    """finish_stall = (iterations, feasibility): once the convexified descent's lowest feasible
+    objective has not fallen for that many iterations it stops there (Stopped_Stalled), before
+    its NLP error reaches exact_finish_tol, and the exact Hessian takes its point to the exact
+    problem's optimum; without it the same descent runs on to that NLP error."""
+    reference = require_success(solve(bumpy_problem(False), Method("radau", 8), options=SolverOptions(tol=1e-10)))
+    options = SolverOptions(tol=1e-10, exact_finish_tol=1e-9)
+    plain = require_success(solve(bumpy_problem(True), Method("radau", 8), options=options))
+    stalled = require_success(solve(bumpy_problem(True), Method("radau", 8),
+                                    options=replace(options, finish_stall=(2, 1e-6))))
+    first, last = stalled.meta["hessian_phases"]
+    assert first == {**first, "hessian": "convexified", "status": "Stopped_Stalled"}
+    assert last == {**last, "hessian": "exact", "status": "Solve_Succeeded"}
+    assert first["iterations"] < plain.meta["hessian_phases"][0]["iterations"]
+    assert plain.meta["hessian_phases"][0]["status"] == "Solved_To_Acceptable_Level"
+    assert stalled.objective == pytest.approx(reference.objective, rel=1e-8)
+    np.testing.assert_allclose(stalled.states["x"], reference.states["x"], atol=1e-6)
 
 
 def test_an_exact_finish_keeps_to_the_iteration_limit_and_falls_back():

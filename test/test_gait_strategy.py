@@ -235,6 +235,7 @@ def test_bad_strategies_are_refused():
     ("coarse_intervals", -1, "strategy.coarse_intervals must be a non-negative integer, got -1"),
     ("coarse_stall_iterations", 2.5, "strategy.coarse_stall_iterations must be a non-negative integer, got 2.5"),
     ("warm_coarse_intervals", 2.5, "strategy.warm_coarse_intervals must be a non-negative integer, got 2.5"),
+    ("warm_stall_iterations", -1, "strategy.warm_stall_iterations must be a non-negative integer, got -1"),
     ("coarse_intervals", "20", "strategy.coarse_intervals must be a non-negative integer, got '20'"),
     ("refine_mu_init", 0.0, "strategy.refine_mu_init must be in (0, 1), got 0.0"),
     ("transition_mu_init", 1.0, "strategy.transition_mu_init must be in (0, 1), got 1.0"),

@@ -16,6 +16,7 @@ import numpy as np
 from treadgait_ros.collocation.allocator import keep_freed_memory
 from treadgait_ros.collocation.problem import OptimalControlProblem
 from treadgait_ros.collocation.solution import Solution
+from treadgait_ros.collocation.stall_watch import STALLED, StallWatch
 from treadgait_ros.collocation.transcription import Method, Transcription
 from treadgait_ros.errors import InputError, TreadgaitError
 
@@ -44,7 +45,10 @@ class SolverOptions:
     under exact_finish_tol (IPOPT's acceptable level, its other acceptable_* options as `extra`
     gives them), and its primal-dual point descends on with the exact Hessian to `tol`, its
     first barrier parameter exact_finish_mu_init; should that fail, the projected descent
-    resumes from the same point (NlpSolver.solve)."""
+    resumes from the same point (NlpSolver.solve). finish_stall = (iterations, feasibility):
+    that descent also hands over to the exact finish once it has stalled (StallWatch: its
+    lowest objective within `feasibility` has not fallen for `iterations`), where the projected
+    Hessian cycles near an optimum with its NLP error above exact_finish_tol."""
 
     tol: float = 1e-8
     max_iter: int = 3000
@@ -55,6 +59,7 @@ class SolverOptions:
     exact_hessian: bool = False
     exact_finish_tol: float = 0.0
     exact_finish_mu_init: float = 1e-7
+    finish_stall: tuple[int, float] | None = None
 
     def ipopt(self) -> dict:
         """The option dictionary handed to IPOPT."""
@@ -186,12 +191,12 @@ class NlpSolver:
         start = time.perf_counter()
         used, calls = 0, 0   # IPOPT iterations and callback calls so far, over all runs
 
-        def run(run_options: SolverOptions, x0, multipliers):
+        def run(run_options: SolverOptions, x0, multipliers, report=progress):
             nonlocal used, calls
             run_options = replace(run_options, max_iter=max(0, int(options.max_iter) - used))
             solver, callback = self._ipopt(run_options, multipliers is not None)
             keep_freed_memory()
-            callback.reset(progress, iteration=calls, start=start)
+            callback.reset(report, iteration=calls, start=start)
             result = solver(x0=x0, lbx=lbw, ubx=ubw, lbg=tr.lbg, ubg=tr.ubg, **(multipliers or {}))
             if callback.error is not None:
                 raise callback.error
@@ -205,9 +210,11 @@ class NlpSolver:
             # stopped at IPOPT's acceptable level, not a looser tol: tol also sets how far the
             # barrier parameter falls (to tol / 10), so a loose one leaves complementarity unmet
             switch = {**options.extra, "acceptable_tol": float(options.exact_finish_tol), "acceptable_iter": 1}
-            result, stats = run(replace(options, extra=switch), w0, warm)
-            phases.append(_phase("convexified", stats))
-            if stats.get("success", False):
+            watch = StallWatch(progress, *options.finish_stall) if options.finish_stall else None
+            result, stats = run(replace(options, extra=switch), w0, warm, watch or progress)
+            stalled = watch is not None and watch.fired is not None
+            phases.append(_phase("convexified", {**stats, "return_status": STALLED} if stalled else stats))
+            if stats.get("success", False) or stalled:
                 point = _dense(result["x"]), {"lam_x0": _dense(result["lam_x"]), "lam_g0": _dense(result["lam_g"])}
                 barrier = {**options.extra, "mu_init": float(options.exact_finish_mu_init)}
                 result, stats = run(replace(options, exact_hessian=True, extra=barrier), *point)

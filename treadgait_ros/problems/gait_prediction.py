@@ -374,6 +374,7 @@ class GaitPredictor:
             begin = to_surface(begin, self.model, self.structure, frame)
             options, two_level = self.options, None
             if origin(name) == "guess":
+                options = replace(options, finish_stall=self.settings.warm_stall)
                 if search.transcription.warm_multipliers(begin) is None:
                     options = near_start(options, self.settings.polish_mu_init)
                 elif name == "guess":

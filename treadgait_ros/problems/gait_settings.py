@@ -71,6 +71,8 @@ class GaitSettings:
     polish_mu_init: float
     coarse_intervals: int       # cold starts solved on this mesh, then refined (0: on `intervals`)
     coarse_stall_iterations: int   # their exact phase stops after this many iterations without progress (0: off)
+    warm_stall_iterations: int     # a warm start's convexified descent hands over to the exact finish after
+                                   # this many iterations without progress (0: off)
     refine_mu_init: float
     warm_coarse_intervals: int  # warm starts first solved on this mesh, the change carried over (0: off)
     transition_mu_init: float   # IPOPT's first barrier parameter of a transition's descent
@@ -101,6 +103,12 @@ class GaitSettings:
     def coarse_stall(self) -> tuple[int, float] | None:
         """(iterations, feasibility) of the coarse search's stall stop (gait_strategy.StallWatch), or None."""
         return (self.coarse_stall_iterations, self.constraint_tolerance) if self.coarse_stall_iterations else None
+
+    @property
+    def warm_stall(self) -> tuple[int, float] | None:
+        """(iterations, feasibility) after which a warm start's convexified descent hands over to
+        the exact finish (SolverOptions.finish_stall), or None."""
+        return (self.warm_stall_iterations, self.constraint_tolerance) if self.warm_stall_iterations else None
 
     @property
     def warm_coarse_mesh(self) -> int | None:
@@ -136,7 +144,7 @@ class GaitSettings:
             value = getattr(self, name)
             if not (np.isfinite(value) and 0 < value < 1):
                 raise InputError(f"strategy.{name} must be in (0, 1), got {value!r}")
-        for name in ("coarse_intervals", "coarse_stall_iterations", "warm_coarse_intervals"):
+        for name in ("coarse_intervals", "coarse_stall_iterations", "warm_stall_iterations", "warm_coarse_intervals"):
             _check_count(f"strategy.{name}", getattr(self, name), 0)
         finish = self.exact_finish_tolerance
         if not (finish == 0 or self.tolerance < finish < np.inf):
@@ -246,6 +254,7 @@ def load_gait_settings(params: dict | None = None) -> GaitSettings:
             polish_mu_init=float(params["strategy"]["polish_mu_init"]),
             coarse_intervals=params["strategy"]["coarse_intervals"],   # checked: an integer
             coarse_stall_iterations=params["strategy"]["coarse_stall_iterations"],   # checked: an integer
+            warm_stall_iterations=params["strategy"]["warm_stall_iterations"],   # checked: an integer
             refine_mu_init=float(params["strategy"]["refine_mu_init"]),
             warm_coarse_intervals=params["strategy"]["warm_coarse_intervals"],   # checked: an integer
             transition_mu_init=float(params["strategy"]["transition_mu_init"]),
