@@ -14,10 +14,10 @@ SCHEDULES = Path(__file__).resolve().parents[1] / "config" / "schedules"
 def test_example_schedules_load_and_follow_their_stages():
     demo = load_schedule(SCHEDULES / "speeds_0.7_1.2_1.8.yaml")
     assert [s.speed for s in demo.stages] == [0.7, 1.2, 1.8]
-    assert demo.total_duration == pytest.approx(360.0)
+    assert demo.total_duration == pytest.approx(410.0)
     assert demo.belt_speed(0.0) == pytest.approx(0.7)
     assert demo.belt_speed(21.0) == pytest.approx(0.95)   # halfway through the 2 s ramp 0.7 -> 1.2
-    assert demo.belt_speed(359.0) == pytest.approx(1.8)
+    assert demo.belt_speed(409.0) == pytest.approx(1.8)
     assert demo.belt_speed(1e9) == pytest.approx(1.8)     # holds past the end
     intervals = load_schedule(SCHEDULES / "intervals_ramped.yaml")
     assert intervals.repeats == 3 and intervals.total_duration == pytest.approx(75.0)
