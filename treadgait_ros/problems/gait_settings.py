@@ -102,13 +102,17 @@ class GaitSettings:
     @property
     def coarse_stall(self) -> tuple[int, float] | None:
         """(iterations, feasibility) of the coarse search's stall stop (gait_strategy.StallWatch), or None."""
-        return (self.coarse_stall_iterations, self.constraint_tolerance) if self.coarse_stall_iterations else None
+        return self._stall(self.coarse_stall_iterations)
 
     @property
     def warm_stall(self) -> tuple[int, float] | None:
         """(iterations, feasibility) after which a warm start's convexified descent hands over to
         the exact finish (SolverOptions.finish_stall), or None."""
-        return (self.warm_stall_iterations, self.constraint_tolerance) if self.warm_stall_iterations else None
+        return self._stall(self.warm_stall_iterations)
+
+    def _stall(self, iterations: int) -> tuple[int, float] | None:
+        """(iterations, feasibility: constraint_tolerance) of a StallWatch, or None when 0 (off)."""
+        return (iterations, self.constraint_tolerance) if iterations else None
 
     @property
     def warm_coarse_mesh(self) -> int | None:
