@@ -28,7 +28,7 @@ from treadgait_ros.problems.gait_prediction import GaitPredictor
 from treadgait_ros.problems.gait_settings import load_gait_settings
 from treadgait_ros.problems.surface import Surface
 settings = load_gait_settings().with_overrides(intervals=int(sys.argv[1]))
-predictor = GaitPredictor(load_model(settings.model_file, switch_width=settings.conditional_switch_width), settings)
+predictor = GaitPredictor(settings.load_model(), settings)
 out = {}
 for kind in ("overground", "treadmill"):
     problem = predictor.problem("predictive", kind)

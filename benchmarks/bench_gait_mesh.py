@@ -12,7 +12,6 @@ from __future__ import annotations
 import argparse
 
 from treadgait_ros.metrics.gait_cycle import curve_rmse
-from treadgait_ros.models import load_model
 from treadgait_ros.problems.gait_prediction import GaitPredictor
 from treadgait_ros.problems.surface import Surface
 from treadgait_ros.problems.gait_settings import load_gait_settings
@@ -25,7 +24,7 @@ def main() -> None:
     parser.add_argument("--scheme", default=None)
     args = parser.parse_args()
     base = load_gait_settings().with_overrides(scheme=args.scheme)
-    model = load_model(base.model_file, switch_width=base.conditional_switch_width)
+    model = base.load_model()
     surface = Surface("treadmill", args.speed)
     results, guess = {}, None
     for n in sorted(args.intervals):

@@ -39,7 +39,6 @@ import yaml
 from benchmarks.bench_cold_predict import REPO, compile_problems, run_measured, run_predict
 from treadgait_ros.collocation.compiled_functions import COMPILE_ENV
 from treadgait_ros.io.solution_files import read_solution, write_solution
-from treadgait_ros.models import load_model
 from treadgait_ros.models.naming import value_path
 from treadgait_ros.oracle.runner import clean_env, opensim_python
 from treadgait_ros.problems.gait_prediction import JOINT_ANGLES, GaitPredictor
@@ -225,7 +224,7 @@ def main(argv=None) -> int:
     config = work / "settings.yaml"
     config.write_text(yaml.safe_dump({GAIT_NODE: {"ros__parameters": params}}))
     settings = load_gait_settings(params)
-    model = load_model(settings.model_file, switch_width=settings.conditional_switch_width)
+    model = settings.load_model()
     report = {"machine": machine(), "intervals": args.intervals, "scheme": args.scheme,
               "tolerance": TOLERANCE, "surface": "overground", "speed_mps": args.speed, "threads": THREADS}
     if args.ours_report:

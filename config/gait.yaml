@@ -118,7 +118,11 @@ treadgait_gait:
                                                        # iterations hands over to the exact finish (exact_finish_tolerance)
                                                        # as if it had reached that NLP error (its IPOPT run's status then
                                                        # Stopped_Stalled; 0: off). The planner's 1.2 -> 1.8 m/s step cycled
-                                                       # feasible past 525 iterations (2026-12-22), its NLP error above 2e-3
+                                                       # feasible past 525 iterations (2026-12-22), its NLP error above 2e-3.
+                                                       # Its iterates count as feasible up to exact_finish_tolerance
+      warm_stall_fall: 1.0e-3                          # progress of that descent: a fall by this fraction of its lowest objective
+                                                       # (1e-4 at first: the demo's 1.2 -> 1.8 m/s step took 358 iterations, 1e-3
+                                                       # 266, the same optimum; README, "warm_stall_fall")
       refine_mu_init: 1.0e-8                           # IPOPT's first barrier parameter of that refinement (no multipliers carry
                                                        # over a mesh change). 1.2 m/s from 20 intervals: 1e-7 -> 0.013715,
                                                        # 3e-8 -> 0.013515, 1e-8 -> 0.013460, 1e-9 -> 0.013437 (56 iterations);

@@ -9,7 +9,6 @@ from pathlib import Path
 
 import pytest
 
-from treadgait_ros.models import load_model
 from treadgait_ros.problems.gait_prediction import GaitPredictor
 from treadgait_ros.problems.surface import Surface
 from treadgait_ros.problems.gait_settings import load_gait_settings
@@ -70,7 +69,7 @@ def paper_gait():
     """(settings, model, GaitResult) as coarse_gait, on the paper's problem (paper_settings):
     the effort-only optimum that tests of the other cost terms start from."""
     settings = paper_settings().with_overrides(intervals=COARSE_INTERVALS)
-    model = load_model(settings.model_file, switch_width=settings.conditional_switch_width)
+    model = settings.load_model()
     result = GaitPredictor(model, settings).predict(Surface("treadmill", COARSE_SPEED))
     assert result.measures["converged"], result.measures["status"]
     return settings, model, result
@@ -81,7 +80,7 @@ def coarse_gait():
     """(settings, model, GaitResult): treadmill at COARSE_SPEED m/s on COARSE_INTERVALS mesh
     intervals with the default settings, predicted from its tracking solution; converged."""
     settings = load_gait_settings().with_overrides(intervals=COARSE_INTERVALS)
-    model = load_model(settings.model_file, switch_width=settings.conditional_switch_width)
+    model = settings.load_model()
     result = GaitPredictor(model, settings).predict(Surface("treadmill", COARSE_SPEED))
     assert result.measures["converged"], result.measures["status"]
     return settings, model, result

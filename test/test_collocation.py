@@ -17,7 +17,10 @@ from treadgait_ros.collocation import (
     solve,
 )
 from treadgait_ros.collocation.schemes import make_scheme
+from treadgait_ros.collocation.solver import IterationInfo
+from treadgait_ros.collocation.stall_watch import STALL_RELATIVE, StallWatch
 from treadgait_ros.errors import InputError
+from treadgait_ros.problems.gait_settings import load_gait_settings
 
 SCHEMES = ["trapezoidal", "hermite-simpson", "radau2", "radau"]
 
@@ -403,7 +406,7 @@ def test_a_stalled_convexified_descent_hands_over_to_the_exact_finish():
     options = SolverOptions(tol=1e-10, exact_finish_tol=1e-9)
     plain = require_success(solve(bumpy_problem(True), Method("radau", 8), options=options))
     stalled = require_success(solve(bumpy_problem(True), Method("radau", 8),
-                                    options=replace(options, finish_stall=(2, 1e-6))))
+                                    options=replace(options, finish_stall=(2, 1e-6, 1e-4))))
     first, last = stalled.meta["hessian_phases"]
     assert first == {**first, "hessian": "convexified", "status": "Stopped_Stalled"}
     assert last == {**last, "hessian": "exact", "status": "Solve_Succeeded"}
@@ -411,6 +414,30 @@ def test_a_stalled_convexified_descent_hands_over_to_the_exact_finish():
     assert plain.meta["hessian_phases"][0]["status"] == "Solved_To_Acceptable_Level"
     assert stalled.objective == pytest.approx(reference.objective, rel=1e-8)
     np.testing.assert_allclose(stalled.states["x"], reference.states["x"], atol=1e-6)
+
+
+def test_a_stall_counts_only_the_iterates_within_its_feasibility():
+    """StallWatch(iterations, feasibility, relative): a descent cycling at a constraint
+    violation of 5e-4 with its objective flat stalls once the violation counts as feasible (the
+    warm hand-over's exact_finish_tolerance, 2e-3) and never at constraint_tolerance (1e-4). A
+    crawl, its objective falling 3e-4 of itself every 100 iterations, goes on where a fall of
+    1e-4 is progress and stalls where progress takes 1e-3 (the warm hand-over's warm_stall_fall)."""
+    def cycle(watch, fall_per_iteration=0.0):
+        for k in range(400):
+            flat = 1.0 + 1e-3 * (k % 7) / 7
+            info = IterationInfo(k, flat - fall_per_iteration * k, 5e-4 if k % 3 else 3e-3, 0.0)
+            if watch(info):
+                return k
+        return None
+
+    assert cycle(StallWatch(None, 100, 2e-3)) == 107   # 100 after the lowest feasible objective, at iteration 7
+    assert cycle(StallWatch(None, 100, 1e-4)) is None
+    assert cycle(StallWatch(None, 100, 2e-3), fall_per_iteration=3e-6) is None
+    assert 100 <= cycle(StallWatch(None, 100, 2e-3, 1e-3), fall_per_iteration=3e-6) < 150
+    settings = load_gait_settings()
+    assert settings.warm_stall == (settings.warm_stall_iterations, settings.exact_finish_tolerance,
+                                   settings.warm_stall_fall)
+    assert settings.coarse_stall == (settings.coarse_stall_iterations, settings.constraint_tolerance, STALL_RELATIVE)
 
 
 def test_an_exact_finish_keeps_to_the_iteration_limit_and_falls_back():

@@ -117,7 +117,7 @@ def test_trunk_stability_costs_only_accelerations_beyond_its_limits():
     vertical acceleration, every joint still) costs the square of its excess over the 0.5 g
     limit, within the hinge's smoothing; the same downward costs the same."""
     settings = paper_settings()
-    model = load_model(settings.model_file, switch_width=settings.conditional_switch_width)
+    model = settings.load_model()
     q = np.array([model.coordinate_default(c) for c in model.coordinate_names])
     zero = np.zeros(model.nq)
     assert float(trunk_acceleration_excess(model, settings, q, zero, zero)) < 1e-5

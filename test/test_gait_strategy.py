@@ -19,7 +19,6 @@ from treadgait_ros.collocation.solver import IterationInfo
 from treadgait_ros.problems.gait_strategy import (COLD_ORIGINS, STALLED, StallWatch, check_starts, coarse_corrected,
                                                   first_starts, origin)
 from treadgait_ros.errors import InputError
-from treadgait_ros.models import load_model
 from treadgait_ros.models.paths import SWITCH_WIDTH
 from treadgait_ros.planning.cache import model_id
 from treadgait_ros.problems.gait_settings import load_gait_settings
@@ -118,7 +117,7 @@ def test_a_start_searched_on_a_coarse_mesh_ends_at_an_optimum_of_the_fine_one(re
     assert result.half.meta["intervals"] == FINE_INTERVALS
     assert m["iterations"] == sum(p["iterations"] for p in m["starts"][0]["phases"])
     assert result.tracking is None
-    predictor = GaitPredictor(load_model(settings.model_file, switch_width=settings.conditional_switch_width), settings)
+    predictor = GaitPredictor(settings.load_model(), settings)
     again = predictor.problem("predictive", "treadmill").solve(result.surface, result.half, predictor.options)
     assert again.success and again.iterations <= 1
     assert again.objective == pytest.approx(m["objective"], rel=1e-6)
@@ -236,6 +235,7 @@ def test_bad_strategies_are_refused():
     ("coarse_stall_iterations", 2.5, "strategy.coarse_stall_iterations must be a non-negative integer, got 2.5"),
     ("warm_coarse_intervals", 2.5, "strategy.warm_coarse_intervals must be a non-negative integer, got 2.5"),
     ("warm_stall_iterations", -1, "strategy.warm_stall_iterations must be a non-negative integer, got -1"),
+    ("warm_stall_fall", 0.0, "strategy.warm_stall_fall must be in (0, 1), got 0.0"),
     ("coarse_intervals", "20", "strategy.coarse_intervals must be a non-negative integer, got '20'"),
     ("refine_mu_init", 0.0, "strategy.refine_mu_init must be in (0, 1), got 0.0"),
     ("transition_mu_init", 1.0, "strategy.transition_mu_init must be in (0, 1), got 1.0"),

@@ -45,9 +45,9 @@ class SolverOptions:
     under exact_finish_tol (IPOPT's acceptable level, its other acceptable_* options as `extra`
     gives them), and its primal-dual point descends on with the exact Hessian to `tol`, its
     first barrier parameter exact_finish_mu_init; should that fail, the projected descent
-    resumes from the same point (NlpSolver.solve). finish_stall = (iterations, feasibility):
-    that descent also hands over to the exact finish once it has stalled (StallWatch: its
-    lowest objective within `feasibility` has not fallen for `iterations`), where the projected
+    resumes from the same point (NlpSolver.solve). finish_stall = (iterations, feasibility,
+    relative): that descent also hands over to the exact finish once it has stalled (StallWatch:
+    its lowest objective within `feasibility` has not fallen by `relative` of it for `iterations`), where the projected
     Hessian cycles near an optimum with its NLP error above exact_finish_tol."""
 
     tol: float = 1e-8
@@ -59,7 +59,7 @@ class SolverOptions:
     exact_hessian: bool = False
     exact_finish_tol: float = 0.0
     exact_finish_mu_init: float = 1e-7
-    finish_stall: tuple[int, float] | None = None
+    finish_stall: tuple[int, float, float] | None = None
 
     def ipopt(self) -> dict:
         """The option dictionary handed to IPOPT."""

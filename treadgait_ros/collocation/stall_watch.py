@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-STALL_RELATIVE = 1e-4   # a fall of the lowest feasible objective by less than this fraction of it is no progress
+STALL_RELATIVE = 1e-4   # by default, a fall of the lowest feasible objective by less than this fraction of it is no progress
 STALL_BAND = 1e-3       # a stalled descent stops at a feasible iterate within this fraction of that lowest
 STALLED = "Stopped_Stalled"   # a phase's status when StallWatch stopped it
 
@@ -18,7 +18,7 @@ class StallWatch:
     """Progress callback of one IPOPT phase (wrapping `inner`, the caller's, which may be None)
     that asks IPOPT to stop once the descent has stalled: `iterations` iterations have passed
     since the lowest objective among feasible iterates (largest constraint violation at most
-    `feasibility`) last fell, in all, by STALL_RELATIVE of it, and the iterate is feasible and within
+    `feasibility`) last fell, in all, by `relative` of it, and the iterate is feasible and within
     STALL_BAND of that lowest. `fired`: the iteration it stopped at (None: it did not).
     Why: the default costs' descents cycled near their optimum, the objective within 0.1 % for
     1450 iterations, their NLP error above the acceptable level (README, known limits)."""
@@ -26,6 +26,7 @@ class StallWatch:
     inner: Callable | None
     iterations: int
     feasibility: float
+    relative: float = STALL_RELATIVE
     best: float = field(default=np.inf, init=False)        # the lowest feasible objective so far
     reference: float = field(default=np.inf, init=False)   # ... when it last fell by STALL_RELATIVE (at `since`)
     since: int = field(default=0, init=False)
@@ -37,7 +38,7 @@ class StallWatch:
         if info.infeasibility > self.feasibility or not np.isfinite(info.objective):
             return stop
         self.best = min(self.best, info.objective)
-        if not np.isfinite(self.reference) or self.best < self.reference - STALL_RELATIVE * abs(self.reference):
+        if not np.isfinite(self.reference) or self.best < self.reference - self.relative * abs(self.reference):
             self.reference, self.since = self.best, info.iteration
         if (info.iteration - self.since >= self.iterations
                 and info.objective <= self.best + STALL_BAND * abs(self.best)):

@@ -25,7 +25,7 @@ from treadgait_ros.collocation import Solution
 from treadgait_ros.errors import InputError
 from treadgait_ros.metrics.asymmetry import fast_side, side_measures
 from treadgait_ros.metrics.gait import gait_measures
-from treadgait_ros.models import ModelEdits, load_model
+from treadgait_ros.models import ModelEdits
 from treadgait_ros.models.naming import activation_path, speed_path, value_path
 from treadgait_ros.planning.cache import SolutionCache, model_id
 from treadgait_ros.planning.plan import GaitPlan, plan_from_entry, plan_from_result, solution_fields
@@ -77,8 +77,7 @@ class GaitService:
         """model: the loaded model of settings.model_file and edits (None: loaded here);
         predictor: one of that model whose settings differ from these in speed_limits at most."""
         self.settings, self.edits = settings, edits
-        self.model = model if model is not None else load_model(settings.model_file, edits,
-                                                                 settings.conditional_switch_width)
+        self.model = model if model is not None else settings.load_model(edits)
         self.model_id = model_id(settings.model_file, edits, settings.conditional_switch_width)
         self.cache_folder = cache_folder
         self.cache = SolutionCache(cache_folder, settings, edits) if cache_folder is not None else None

@@ -281,7 +281,7 @@ class GaitPredictor:
         if model.switch_width != settings.conditional_switch_width:
             raise InputError(f"the model's conditional path points ramp over {model.switch_width!r}, the settings' "
                              f"conditional_switch_width is {settings.conditional_switch_width!r}: load the model "
-                             "with the settings' width (load_model(..., switch_width=...))")
+                             "with the settings' width (settings.load_model())")
         self.model, self.settings = model, settings
         self.structure = gait_structure(model)
         self.options = solver_options(settings)
@@ -481,8 +481,9 @@ class GaitPredictor:
         problem = self.problem(ProblemKind.PREDICTIVE, SurfaceKind.TREADMILL, split=True,
                                graded=bool(surface.grade_deg))
         # the tied stride is an optimum of the split problem at equal belts: a small barrier and
-        # no push off the bounds keep the descent near it (IPOPT's defaults left it for another gait)
-        options = near_start(self.options, self.settings.polish_mu_init)
+        # no push off the bounds keep the descent near it (IPOPT's defaults left it for another
+        # gait); a stalled convexified descent hands over to the exact finish, as a warm start's does
+        options = replace(near_start(self.options, self.settings.polish_mu_init), finish_stall=self.settings.warm_stall)
         phases, seconds = [], 0.0
         for k, step in enumerate(steps):
             start = start.interpolate(start.time)

@@ -7,7 +7,9 @@ from pathlib import Path
 import numpy as np
 
 from treadgait_ros.collocation import check_intervals
+from treadgait_ros.collocation.stall_watch import STALL_RELATIVE
 from treadgait_ros.errors import InputError
+from treadgait_ros.models import Model, ModelEdits, load_model
 from treadgait_ros.models.passive_torques import PassiveJoint
 from treadgait_ros.problems.gait_strategy import COLD_ORIGINS, check_starts
 from treadgait_ros.problems.surface import SurfaceKind
@@ -73,6 +75,7 @@ class GaitSettings:
     coarse_stall_iterations: int   # their exact phase stops after this many iterations without progress (0: off)
     warm_stall_iterations: int     # a warm start's convexified descent hands over to the exact finish after
                                    # this many iterations without progress (0: off)
+    warm_stall_fall: float         # ... progress: a fall of its lowest feasible objective by this fraction of it
     refine_mu_init: float
     warm_coarse_intervals: int  # warm starts first solved on this mesh, the change carried over (0: off)
     transition_mu_init: float   # IPOPT's first barrier parameter of a transition's descent
@@ -94,25 +97,34 @@ class GaitSettings:
         out.check()
         return out
 
+    def load_model(self, edits: ModelEdits | None = None) -> Model:
+        """model_file with `edits`, its conditional path points ramped over
+        conditional_switch_width: the model a predictor of these settings takes."""
+        return load_model(self.model_file, edits, self.conditional_switch_width)
+
     @property
     def coarse_mesh(self) -> int | None:
         """Intervals of the mesh cold starts are solved on, when coarser than `intervals`."""
         return self.coarse_intervals if 0 < self.coarse_intervals < self.intervals else None
 
     @property
-    def coarse_stall(self) -> tuple[int, float] | None:
-        """(iterations, feasibility) of the coarse search's stall stop (gait_strategy.StallWatch), or None."""
-        return self._stall(self.coarse_stall_iterations)
+    def coarse_stall(self) -> tuple[int, float, float] | None:
+        """(iterations, feasibility, fall) of the coarse search's stall stop (gait_strategy.StallWatch), or None."""
+        return self._stall(self.coarse_stall_iterations, self.constraint_tolerance, STALL_RELATIVE)
 
     @property
-    def warm_stall(self) -> tuple[int, float] | None:
-        """(iterations, feasibility) after which a warm start's convexified descent hands over to
-        the exact finish (SolverOptions.finish_stall), or None."""
-        return self._stall(self.warm_stall_iterations)
+    def warm_stall(self) -> tuple[int, float, float] | None:
+        """(iterations, feasibility, fall) after which a warm start's convexified descent hands over to
+        the exact finish (SolverOptions.finish_stall), or None. Its iterates count as feasible up
+        to exact_finish_tolerance, the NLP error at which the descent hands over anyway: a
+        descent that cycles with its constraint violation over constraint_tolerance (1.8 m/s,
+        metabolic_energy 0.3: 1.5e-4 to 6e-4 for hundreds of iterations) would not count.
+        Progress is a fall by warm_stall_fall of the lowest objective."""
+        return self._stall(self.warm_stall_iterations, self.exact_finish_tolerance, self.warm_stall_fall)
 
-    def _stall(self, iterations: int) -> tuple[int, float] | None:
-        """(iterations, feasibility: constraint_tolerance) of a StallWatch, or None when 0 (off)."""
-        return (iterations, self.constraint_tolerance) if iterations else None
+    def _stall(self, iterations: int, feasibility: float, fall: float) -> tuple[int, float, float] | None:
+        """(iterations, feasibility, fall) of a StallWatch, or None when iterations is 0 (off)."""
+        return (iterations, feasibility, fall) if iterations else None
 
     @property
     def warm_coarse_mesh(self) -> int | None:
@@ -150,6 +162,8 @@ class GaitSettings:
                 raise InputError(f"strategy.{name} must be in (0, 1), got {value!r}")
         for name in ("coarse_intervals", "coarse_stall_iterations", "warm_stall_iterations", "warm_coarse_intervals"):
             _check_count(f"strategy.{name}", getattr(self, name), 0)
+        if not (np.isfinite(self.warm_stall_fall) and 0 < self.warm_stall_fall < 1):
+            raise InputError(f"strategy.warm_stall_fall must be in (0, 1), got {self.warm_stall_fall!r}")
         finish = self.exact_finish_tolerance
         if not (finish == 0 or self.tolerance < finish < np.inf):
             raise InputError(f"strategy.exact_finish_tolerance must be 0 (off) or above tolerance ({self.tolerance}), "
@@ -259,6 +273,7 @@ def load_gait_settings(params: dict | None = None) -> GaitSettings:
             coarse_intervals=params["strategy"]["coarse_intervals"],   # checked: an integer
             coarse_stall_iterations=params["strategy"]["coarse_stall_iterations"],   # checked: an integer
             warm_stall_iterations=params["strategy"]["warm_stall_iterations"],   # checked: an integer
+            warm_stall_fall=float(params["strategy"]["warm_stall_fall"]),
             refine_mu_init=float(params["strategy"]["refine_mu_init"]),
             warm_coarse_intervals=params["strategy"]["warm_coarse_intervals"],   # checked: an integer
             transition_mu_init=float(params["strategy"]["transition_mu_init"]),

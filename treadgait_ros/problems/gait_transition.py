@@ -23,7 +23,7 @@ same transition took 235 coarse iterations and more than 340 refining ones.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import casadi as ca
 import numpy as np
@@ -243,8 +243,9 @@ def predict_transition(predictor, ramp: SpeedRamp, start=None, end=None, progres
         guess.multipliers = {}
     report = (lambda stage: (lambda info: progress(stage, info))) if progress else (lambda stage: None)
     # a small first barrier keeps the descent near its guess (a resumed one, with multipliers,
-    # starts at polish_mu_init as every exact descent from a primal-dual point does)
-    options = barrier_from(predictor.options, settings.transition_mu_init)
+    # starts at polish_mu_init as every exact descent from a primal-dual point does); a stalled
+    # convexified descent hands over to the exact finish, as a warm start's does
+    options = replace(barrier_from(predictor.options, settings.transition_mu_init), finish_stall=settings.warm_stall)
     outcome = descend(problem, ramp, guess, settings.warm_starts[0], options, report,
                       settings.limited_memory_iterations, settings.polish_mu_init)
     solution = outcome.solution
