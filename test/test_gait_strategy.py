@@ -373,11 +373,12 @@ def test_a_coarse_correction_adds_the_coarse_change_in_normalized_time():
 
 
 @pytest.fixture(scope="module")
-def two_level(coarse_gait):
+def two_level(paper_gait):
     """(plain, two-level results, settings): on FINE_INTERVALS intervals, the cold prediction
     at COARSE_SPEED (which carries its optimum on COARSE_INTERVALS) and the warm ones from it
-    at 1.3 times that speed, with and without the two-level start."""
-    settings, model, _ = coarse_gait
+    at 1.3 times that speed, with and without the two-level start; on the paper's problem, the
+    one whose settings (config/paper_gait.yaml) turn two-level warm starts on."""
+    settings, model, _ = paper_gait
     settings = settings.with_overrides(intervals=FINE_INTERVALS, warm_coarse_intervals=COARSE_INTERVALS)
     predictor = GaitPredictor(model, settings)
     cold = predictor.predict(Surface("treadmill", COARSE_SPEED))
