@@ -16,7 +16,7 @@ import numpy as np
 from treadgait_ros.collocation.allocator import keep_freed_memory
 from treadgait_ros.collocation.problem import OptimalControlProblem
 from treadgait_ros.collocation.solution import Solution
-from treadgait_ros.collocation.stall_watch import STALLED, StallWatch
+from treadgait_ros.collocation.stall_watch import STALLED, Stall, StallWatch
 from treadgait_ros.collocation.transcription import Method, Transcription
 from treadgait_ros.errors import InputError, TreadgaitError
 
@@ -45,9 +45,8 @@ class SolverOptions:
     under exact_finish_tol (IPOPT's acceptable level, its other acceptable_* options as `extra`
     gives them), and its primal-dual point descends on with the exact Hessian to `tol`, its
     first barrier parameter exact_finish_mu_init; should that fail, the projected descent
-    resumes from the same point (NlpSolver.solve). finish_stall = (iterations, feasibility,
-    relative): that descent also hands over to the exact finish once it has stalled (StallWatch:
-    its lowest objective within `feasibility` has not fallen by `relative` of it for `iterations`), where the projected
+    resumes from the same point (NlpSolver.solve). finish_stall (a Stall): that descent also
+    hands over to the exact finish once it has stalled (StallWatch), where the projected
     Hessian cycles near an optimum with its NLP error above exact_finish_tol."""
 
     tol: float = 1e-8
@@ -59,7 +58,7 @@ class SolverOptions:
     exact_hessian: bool = False
     exact_finish_tol: float = 0.0
     exact_finish_mu_init: float = 1e-7
-    finish_stall: tuple[int, float, float] | None = None
+    finish_stall: Stall | None = None
 
     def ipopt(self) -> dict:
         """The option dictionary handed to IPOPT."""

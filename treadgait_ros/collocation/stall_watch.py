@@ -5,12 +5,23 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
 STALL_RELATIVE = 1e-4   # by default, a fall of the lowest feasible objective by less than this fraction of it is no progress
 STALL_BAND = 1e-3       # a stalled descent stops at a feasible iterate within this fraction of that lowest
 STALLED = "Stopped_Stalled"   # a phase's status when StallWatch stopped it
+
+
+class Stall(NamedTuple):
+    """When a descent counts as stalled (StallWatch(inner, *stall)): `iterations` without a fall
+    of its lowest objective by `relative` of it, among iterates whose largest constraint
+    violation is at most `feasibility`."""
+
+    iterations: int
+    feasibility: float
+    relative: float = STALL_RELATIVE
 
 
 @dataclass

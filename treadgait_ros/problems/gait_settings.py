@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from treadgait_ros.collocation import check_intervals
-from treadgait_ros.collocation.stall_watch import STALL_RELATIVE
+from treadgait_ros.collocation.stall_watch import STALL_RELATIVE, Stall
 from treadgait_ros.errors import InputError
 from treadgait_ros.models import Model, ModelEdits, load_model
 from treadgait_ros.models.passive_torques import PassiveJoint
@@ -108,13 +108,13 @@ class GaitSettings:
         return self.coarse_intervals if 0 < self.coarse_intervals < self.intervals else None
 
     @property
-    def coarse_stall(self) -> tuple[int, float, float] | None:
-        """(iterations, feasibility, fall) of the coarse search's stall stop (gait_strategy.StallWatch), or None."""
+    def coarse_stall(self) -> Stall | None:
+        """The Stall of the coarse search's stall stop (gait_strategy.StallWatch), or None."""
         return self._stall(self.coarse_stall_iterations, self.constraint_tolerance, STALL_RELATIVE)
 
     @property
-    def warm_stall(self) -> tuple[int, float, float] | None:
-        """(iterations, feasibility, fall) after which a warm start's convexified descent hands over to
+    def warm_stall(self) -> Stall | None:
+        """The Stall after which a warm start's convexified descent hands over to
         the exact finish (SolverOptions.finish_stall), or None. Its iterates count as feasible up
         to exact_finish_tolerance, the NLP error at which the descent hands over anyway: a
         descent that cycles with its constraint violation over constraint_tolerance (1.8 m/s,
@@ -122,9 +122,9 @@ class GaitSettings:
         Progress is a fall by warm_stall_fall of the lowest objective."""
         return self._stall(self.warm_stall_iterations, self.exact_finish_tolerance, self.warm_stall_fall)
 
-    def _stall(self, iterations: int, feasibility: float, fall: float) -> tuple[int, float, float] | None:
-        """(iterations, feasibility, fall) of a StallWatch, or None when iterations is 0 (off)."""
-        return (iterations, feasibility, fall) if iterations else None
+    def _stall(self, iterations: int, feasibility: float, fall: float) -> Stall | None:
+        """Stall(iterations, feasibility, fall), or None when iterations is 0 (off)."""
+        return Stall(iterations, feasibility, fall) if iterations else None
 
     @property
     def warm_coarse_mesh(self) -> int | None:

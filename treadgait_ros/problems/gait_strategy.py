@@ -27,7 +27,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from treadgait_ros.collocation import Solution, SolverOptions
-from treadgait_ros.collocation.stall_watch import STALLED, StallWatch
+from treadgait_ros.collocation.stall_watch import STALLED, Stall, StallWatch
 from treadgait_ros.errors import InputError
 
 ORIGINS = ("reference", "tracking", "perturbed", "guess")
@@ -51,10 +51,10 @@ class StartOutcome:
     coarse: Solution | None = None   # a two-level start's coarse optimum (two_level_descend)
 
     def run_phase(self, phase: str, problem, surface, start: Solution, options: SolverOptions,
-                  report, stall: tuple[int, float, float] | None = None) -> Solution:
+                  report, stall: Stall | None = None) -> Solution:
         """Solve `problem` from `start` as this start's next phase; its solution becomes this
-        start's, with the iterations and solve time of all phases so far. stall = (iterations,
-        feasibility, relative fall): the phase also stops when it stalls (StallWatch), its status then STALLED."""
+        start's, with the iterations and solve time of all phases so far. stall: the phase also
+        stops when it stalls (StallWatch), its status then STALLED."""
         before = (sum(p[2] for p in self.phases),
                   self.solution.solve_time_s if self.phases else 0.0)
         callback = report(f"predictive {self.start}: {phase}")
@@ -130,7 +130,7 @@ def near_start(options: SolverOptions, mu_init: float) -> SolverOptions:
 
 def descend(problem, surface, start: Solution, name: str, options: SolverOptions,
             report, limited_memory_iterations: int, polish_mu_init: float,
-            stall: tuple[int, float, float] | None = None) -> StartOutcome:
+            stall: Stall | None = None) -> StartOutcome:
     """Run one start's phases from `start` (already in the prediction's frame). The
     limited-memory phase stops after limited_memory_iterations; the exact phase starts from
     its primal-dual point whether or not it converged (at 1.8 m/s, 50 intervals: from an
@@ -141,7 +141,7 @@ def descend(problem, surface, start: Solution, name: str, options: SolverOptions
     intervals, from one limited-memory point (2026-12-16), the polish reached 0.0363 with
     mu_init 1e-4, 0.01621 with 1e-6 (74 iterations), 0.01370 with 1e-7 (160) and 0.01371 with
     1e-8 (272): a small barrier keeps the descent in the limited-memory phase's basin.
-    stall = (iterations, feasibility, relative fall): the exact phase also stops when it stalls (run_phase);
+    stall: the exact phase also stops when it stalls (run_phase);
     None: it runs until IPOPT stops it."""
     outcome = StartOutcome(name, start, [])
     if name.endswith(LIMITED_MEMORY_SUFFIX):
