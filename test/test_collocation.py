@@ -18,9 +18,8 @@ from treadgait_ros.collocation import (
 )
 from treadgait_ros.collocation.schemes import make_scheme
 from treadgait_ros.collocation.solver import IterationInfo
-from treadgait_ros.collocation.stall_watch import STALL_RELATIVE, StallWatch
+from treadgait_ros.collocation.stall_watch import StallWatch
 from treadgait_ros.errors import InputError
-from treadgait_ros.problems.gait_settings import load_gait_settings
 
 SCHEMES = ["trapezoidal", "hermite-simpson", "radau2", "radau"]
 
@@ -434,10 +433,6 @@ def test_a_stall_counts_only_the_iterates_within_its_feasibility():
     assert cycle(StallWatch(None, 100, 1e-4)) is None
     assert cycle(StallWatch(None, 100, 2e-3), fall_per_iteration=3e-6) is None
     assert 100 <= cycle(StallWatch(None, 100, 2e-3, 1e-3), fall_per_iteration=3e-6) < 150
-    settings = load_gait_settings()
-    assert settings.warm_stall == (settings.warm_stall_iterations, settings.exact_finish_tolerance,
-                                   settings.warm_stall_fall)
-    assert settings.coarse_stall == (settings.coarse_stall_iterations, settings.constraint_tolerance, STALL_RELATIVE)
 
 
 def test_an_exact_finish_keeps_to_the_iteration_limit_and_falls_back():

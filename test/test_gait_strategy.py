@@ -16,6 +16,7 @@ from treadgait_ros.models.naming import value_path
 from treadgait_ros.problems.surface import Surface
 from treadgait_ros.collocation import Solution
 from treadgait_ros.collocation.solver import IterationInfo
+from treadgait_ros.collocation.stall_watch import STALL_RELATIVE, Stall
 from treadgait_ros.problems.gait_strategy import (COLD_ORIGINS, STALLED, StallWatch, check_starts, coarse_corrected,
                                                   first_starts, origin)
 from treadgait_ros.errors import InputError
@@ -158,6 +159,21 @@ def test_the_stall_watch_stops_a_cycle_and_not_a_descent():
     assert cycle[stopped][1] <= 1e-4
     assert _watched(StallWatch(lambda info: info.iteration == 5, 20, 1e-4), descent) == 5
     assert _watched(StallWatch(None, 20, 1e-4), [(1.0, 1e-3)] * 100) is None   # never feasible: never stalled
+
+
+def test_the_settings_name_each_stall():
+    """A cold start's coarse search stalls at constraint_tolerance and the fixed fall of
+    STALL_RELATIVE; a warm descent at exact_finish_tolerance (where it hands over anyway) and a
+    fall of warm_stall_fall; 0 iterations turn a stall off."""
+    settings = load_gait_settings()
+    assert settings.warm_stall == Stall(settings.warm_stall_iterations, settings.exact_finish_tolerance,
+                                        settings.warm_stall_fall)
+    assert settings.coarse_stall == Stall(settings.coarse_stall_iterations, settings.constraint_tolerance,
+                                          STALL_RELATIVE)
+    params = default_parameters("gait.yaml", "treadgait_gait")
+    params["strategy"] = {**params["strategy"], "warm_stall_iterations": 0, "coarse_stall_iterations": 0}
+    off = load_gait_settings(params)
+    assert off.warm_stall is None and off.coarse_stall is None
 
 
 def test_a_stalled_coarse_search_is_refined_to_the_fine_optimum(coarse_gait, refined):
