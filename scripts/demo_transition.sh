@@ -5,9 +5,9 @@
 #               commands settle; the planner solves the 1.2 m/s gait in the stage, then the transition
 #               (the nodes run until it is cached).
 #   second run: the planner plays the solved transition through the ramp, from the old gait's next
-#               stride start to the new gait; bag-validate measures the joint-angle steps between
-#               consecutive joint_states in the transition against steady walking's, and the demo
-#               fails if the transition's are larger.
+#               stride start to the new gait; bag-validate measures the joint-angle jumps of
+#               consecutive joint_states (a step against the one its predecessor predicts) in the
+#               transition against steady walking's, and the demo fails if the transition's are larger.
 # Results in ${1:-out/demo_transition}: first/ and second/ (bag/, validation.txt, plots, logs), cache/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,7 +18,7 @@ OUT=$OUT/first GAITS="0.700 m/s;1.200 m/s" WAIT_FOR="solved the transition 0.700
 OUT=$OUT/second GAITS="0.700 m/s;the transition 0.700 -> 1.200 m/s" SKIP_SETUP=1 bash scripts/demo_ros.sh
 grep -F "transition 0.700 -> 1.200 m/s" "$OUT/second/validation.txt"
 if grep -F "transition 0.700 -> 1.200 m/s" "$OUT/second/validation.txt" | grep -qF "LARGER"; then
-  echo "[demo] the played transition has a larger joint-angle step than steady walking" >&2
+  echo "[demo] the played transition has a larger joint-angle jump than steady walking" >&2
   exit 1
 fi
 echo "[demo] the transition played without a jump: $OUT/second/validation.txt"

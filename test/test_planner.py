@@ -428,9 +428,11 @@ def test_ramp_plays_the_cached_transition_without_a_jump(tmp_path, seeded, capsy
     # the ramp's stage began to after the ramp, with steady walking on both sides of it
     capsys.readouterr()
     treadgait(["bag-validate", str(bag), "--json"])
-    steps = json.loads(capsys.readouterr().out)["playback_steps"]
+    jumps = json.loads(capsys.readouterr().out)["playback_jumps"]
     t0 = min(m.log_time_ns for m in messages) * 1e-9
-    (x,) = steps["transitions"]
-    assert x["label"] == "1.000 -> 1.300 m/s" and x["pairs"] > 40 and x["steady_pairs"] > 80
+    (x,) = jumps["transitions"]
+    assert x["label"] == "1.000 -> 1.300 m/s" and x["jumps"] > 40 and x["steady_jumps"] > 80
     assert x["start_s"] < ramp_start - t0 + 1.2 and x["end_s"] > ramp_start - t0 + ramp.ramp
-    assert 0 < steps["steady_largest_step_rad"] < 0.3 and 0 < x["largest_step_rad"] < 0.3
+    # and no jump in it: measured 0.0455 rad against steady walking's 0.0496 (its joint speeds
+    # peak 10 % above steady walking's, so its raw steps are larger; its jumps are not)
+    assert 0 < jumps["steady_largest_jump_rad"] < 0.3 and x["smooth"]

@@ -9,8 +9,8 @@ solutions, another model). Needs no ROS: the message types come from the bag's o
 The recomputation is the library's (planning.recorded_run, GaitService.from_message); this is
 its command line. It also says, for each stage of the recorded belt-speed commands, whether its gait was published
 before the stage ended (metrics/stage_timing), and for each transition the planner played, the
-largest joint-angle step between consecutive joint_states in it against steady walking's
-(metrics/playback_steps); both reported, not part of the exit code.
+largest joint-angle jump between consecutive joint_states (a step against the one its predecessor
+predicts) in it against steady walking's (metrics/playback_jumps); both reported, not part of the exit code.
 """
 from __future__ import annotations
 
@@ -82,15 +82,15 @@ def run(args) -> int:
     agrees = all(r["agrees"] for r in report)
     plots = _plots(service, recorded, args.bag, args.plots) if args.plots else []
     timing = recorded.stages
-    steps = recorded.steps
+    jumps = recorded.jumps
     if args.json:
         print(json.dumps({"bag": str(args.bag), "namespace": recorded.namespace, "solutions": len(recorded.gaits),
                           "agrees": agrees, "rtol": args.rtol, "atol": args.atol, "plots": [str(p) for p in plots],
                           "stages": [{**asdict(t), "in_time": t.in_time, "wait_s": t.wait_s} for t in timing],
-                          "playback_steps": None if steps is None else {
-                              "steady_largest_step_rad": steps.steady_largest_step_rad,
-                              "swap_largest_step_rad": steps.swap_largest_step_rad,
-                              "transitions": [{**asdict(x), "smooth": x.smooth} for x in steps.transitions]},
+                          "playback_jumps": None if jumps is None else {
+                              "steady_largest_jump_rad": jumps.steady_largest_jump_rad,
+                              "swap_largest_jump_rad": jumps.swap_largest_jump_rad,
+                              "transitions": [{**asdict(x), "smooth": x.smooth} for x in jumps.transitions]},
                           "results": [{**r, "rows": [dict(zip(("name", "recomputed", "published", "agrees"), row))
                                                      for row in r["rows"]]} for r in report]}))
     else:
@@ -108,13 +108,13 @@ def run(args) -> int:
         for t in timing:
             print(f"  stage {t.label}, {t.start_s:.1f}-{t.end_s:.1f} s: " +
                   (f"gait ready {t.wait_s:.1f} s after it began" if t.in_time else "NO gait before it ended"))
-        if steps is not None:
-            print(f"  joint_states: largest joint-angle step in steady walking {steps.steady_largest_step_rad:.4f} rad"
-                  + ("" if np.isnan(steps.swap_largest_step_rad) else
-                     f", at gait swaps {steps.swap_largest_step_rad:.4f} rad"))
-            for x in steps.transitions:
-                print(f"  transition {x.label}, {x.start_s:.1f}-{x.end_s:.1f} s: largest step {x.largest_step_rad:.4f} "
-                      f"rad over {x.pairs} steps, " + ("no jump (within steady walking's)" if x.smooth else
+        if jumps is not None:
+            print(f"  joint_states: largest joint-angle jump in steady walking {jumps.steady_largest_jump_rad:.4f} rad"
+                  + ("" if np.isnan(jumps.swap_largest_jump_rad) else
+                     f", at gait swaps {jumps.swap_largest_jump_rad:.4f} rad"))
+            for x in jumps.transitions:
+                print(f"  transition {x.label}, {x.start_s:.1f}-{x.end_s:.1f} s: largest jump {x.largest_jump_rad:.4f} "
+                      f"rad over {x.jumps} jumps, " + ("no jump (within steady walking's)" if x.smooth else
                                                        "LARGER than steady walking's"))
         for p in plots:
             print(f"  wrote {p}")

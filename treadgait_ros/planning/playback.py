@@ -23,7 +23,7 @@ import numpy as np
 
 from treadgait_ros.errors import InputError
 from treadgait_ros.planning.plan import GaitPlan
-from treadgait_ros.metrics.playback_steps import GAIT_PREFIX, TRANSITION_PREFIX
+from treadgait_ros.metrics.playback_jumps import GAIT_PREFIX, TRANSITION_PREFIX
 from treadgait_ros.problems.gait_structure import gait_structure
 from treadgait_ros.problems.surface import Surface, SurfaceKind
 from treadgait_ros.models.naming import speed_path

@@ -2,7 +2,7 @@
 (planning.gait_service.from_message), the treadmill commands (tied belts, each belt, grade)
 and the played vertical GRFs over time, and whether each stage's gait came in time
 (metrics.stage_timing); the played joint angles against what the planner said it played, for
-the steps at transitions (metrics.playback_steps).
+the jumps at transitions (metrics.playback_jumps).
 
 Topics are those of one suite's namespace: given, or the one namespace whose gait/solution the
 bag holds. Times in s since the recording's first message, speeds m/s, GRFs in body weights.
@@ -17,7 +17,7 @@ import numpy as np
 from treadgait_ros.errors import InputError
 from treadgait_ros.metrics.asymmetry import SIDE_MEASURES
 from treadgait_ros.metrics.gait import GAIT_MEASURES
-from treadgait_ros.metrics.playback_steps import PlaybackSteps, playback_steps
+from treadgait_ros.metrics.playback_jumps import PlaybackJumps, playback_jumps
 from treadgait_ros.metrics.stage_timing import StageTiming, stage_timing
 from treadgait_ros.graph import (BELT_SPEED_TOPIC, DIAGNOSTICS_TOPIC, GRF_TOPICS, INCLINE_TOPIC, JOINT_STATES_TOPIC,
                                  SIDE_BELT_SPEED_TOPICS, SOLUTION_TOPIC, qualified)
@@ -32,7 +32,7 @@ class RecordedRun:
     """A recorded run: its namespace, each solution recomputed with its receive time [s], the
     commanded (left) belt speed and played vertical GRF per foot as [(t [s], value)], stage
     timing, and the bag's messages with the typestore that decodes them (read once, for the
-    plots); the joint-angle steps of the playback (None: no joint_states or no planner
+    plots); the joint-angle jumps of the playback (None: no joint_states or no planner
     diagnostics saying what played)."""
 
     namespace: str
@@ -42,7 +42,7 @@ class RecordedRun:
     stages: list[StageTiming]
     messages: list
     store: object
-    steps: PlaybackSteps | None = None
+    jumps: PlaybackJumps | None = None
 
     @property
     def topics(self) -> set[str]:
@@ -112,13 +112,13 @@ def read_run(bag: Path, service: GaitService, namespace: str | None = None) -> R
                 if playing:
                     reports.append((_stamp(msg) - t0, playing[0]))
     solved = [(t, (g.surface.speed, g.surface.side_speed("r"), g.surface.grade_deg)) for t, g in gaits]
-    steps = None
+    jumps = None
     if samples and reports:
         names = sorted(samples[0][1])
-        steps = playback_steps([t for t, _ in samples], [[q.get(n, np.nan) for n in names] for _, q in samples],
+        jumps = playback_jumps([t for t, _ in samples], [[q.get(n, np.nan) for n in names] for _, q in samples],
                                sorted(reports))
     return RecordedRun(ns, gaits, commands, vertical, stage_timing(triples, solved),
-                       messages, store, steps)
+                       messages, store, jumps)
 
 
 def _stamp(msg) -> float:
