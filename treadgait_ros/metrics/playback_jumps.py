@@ -26,7 +26,9 @@ import numpy as np
 
 TRANSITION_PREFIX, GAIT_PREFIX = "transition ", "gait "   # what a report says plays (GaitPlayback.playing)
 # a transition's window also plays the new gait, whose largest jump is steady walking's up to
-# where the ticks fall on its peak acceleration: a jump stands out by more than this fraction
+# where the ticks fall on its peak acceleration, and the transition's own motion, whose
+# accelerations need not stay within the steady gaits' (the transition demo's foot-flat, spread
+# over four ticks mid-ramp: 20 % over): a jump stands out by more than this fraction
 JUMP_MARGIN = 0.25
 
 
