@@ -10,6 +10,7 @@ from treadgait_ros.errors import InputError, ModelError
 from treadgait_ros.models import GAIT_MODEL, ModelEdits, load_model
 from treadgait_ros.models.osim_reader import read_osim
 from treadgait_ros.models.splines import simm_spline_expr
+from treadgait_ros.planning import GaitService
 
 BLOCK = GAIT_MODEL.parents[1] / "block" / "block_on_belt.osim"
 GAIT_COORDINATES = ["pelvis_tilt", "pelvis_tx", "pelvis_ty", "hip_flexion_l", "hip_flexion_r",
@@ -98,6 +99,20 @@ def test_edits_from_yaml_scale_mass_and_muscles(repo, gait):
     heels = ModelEdits(contact_stiffness_scale={"contactHeel_r": 0.5}).merged(
         ModelEdits(contact_stiffness_scale={"contactHeel_r": 0.5, "contactHeel_l": 2}))
     assert heels.contact_stiffness_scale == {"contactHeel_r": 0.25, "contactHeel_l": 2.0}
+
+
+def test_edits_files_apply_in_order(repo):
+    """`--edits A --edits B` (ModelEdits.from_yamls, GaitService.from_files): B after A, factors
+    multiplying; none is no edit."""
+    config = repo / "config"
+    both = ModelEdits.from_yamls([config / "model_edits_compliant_tendons.yaml", config / "model_edits_heel_pads.yaml"])
+    assert both.compliant_tendons == ("all",) and both.tendon_strain["soleus_r"] == 0.1
+    assert both.contact_dissipation_scale == {f"contact{p}_{s}": 0.5 for p in ("Heel", "Front") for s in "rl"}
+    twice = ModelEdits.from_yamls([config / "model_edits_soft_heels.yaml"] * 2)
+    assert twice.contact_stiffness_scale == {"contactHeel_r": 0.25, "contactHeel_l": 0.25}
+    assert ModelEdits.from_yamls([]) is None
+    service = GaitService.from_files(edits_file=[config / "model_edits_soft_heels.yaml"] * 2)
+    assert service.edits == twice
 
 
 def test_contact_edits_equal_the_same_change_in_the_file(repo, gait, tmp_path):

@@ -13,6 +13,8 @@ import pytest
 from treadgait_ros.errors import InputError
 from treadgait_ros.metrics.gait_cycle import cycle_curves
 from treadgait_ros.metrics.human_comparison import compare, human_measures, reference_curves, trends
+from treadgait_ros.models import ModelEdits
+from treadgait_ros.reports.validation_report import edits_summary
 from treadgait_ros.metrics.human_reference import CLASSES, HumanAtSpeed, HumanWalking, fukuchi_subject, leg_length
 from treadgait_ros.models.naming import value_path
 from treadgait_ros.planning import GaitService
@@ -143,6 +145,14 @@ def test_validate_writes_its_report_figures_and_predictions(validated):
     assert all(len(t["predicted"]) == 1 for t in report["trends"].values())   # over 0.8 and 1.2 only
     assert all(0.0 < x < 20.0 for x in report["reference_rmse"]["rmse_deg"].values())
     assert "| peak_knee_flexion_deg |" in (out / "validation.md").read_text()
+    assert report["model_file"].endswith("2D_gait.osim") and report["model_edits"] is None
+    assert "2D_gait.osim, unedited." in (out / "validation.md").read_text()
+
+
+def test_the_report_names_the_edits_that_change_the_model(repo):
+    edits = ModelEdits.from_yamls([repo / "config" / "model_edits_heel_pads.yaml"]).as_dict()
+    assert edits_summary(edits) == ("contact_dissipation_scale {'contactHeel_r': 0.5, 'contactHeel_l': 0.5, "
+                             "'contactFront_r': 0.5, 'contactFront_l': 0.5}")
 
 
 def test_validate_measures_are_the_predictions_own(validated, service):

@@ -4,14 +4,15 @@ from __future__ import annotations
 from pathlib import Path
 
 
-EDITS_HELP = "model edits YAML (muscle strength, mass, contact stiffness and dissipation)"
+EDITS_HELP = ("model edits YAML (muscle strength, mass, tendons, contact stiffness and dissipation); repeat to "
+              "apply several in order (factors multiply)")
 
 
 def add_gait_inputs(p) -> None:
     """--intervals, --model, --edits and --config of a subcommand that predicts gait."""
     p.add_argument("--intervals", type=int, default=None, help="mesh intervals (default config/gait.yaml)")
     p.add_argument("--model", type=Path, default=None, help="OpenSim model (default: bundled 2D_gait.osim)")
-    p.add_argument("--edits", type=Path, default=None, help=EDITS_HELP)
+    p.add_argument("--edits", type=Path, action="append", default=None, help=EDITS_HELP)
     p.add_argument("--config", type=Path, action="append", default=None,
                    help="settings YAML laid over config/gait.yaml (only what it changes); repeat to lay "
                         "several in order, the last on top")

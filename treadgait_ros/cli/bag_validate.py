@@ -35,7 +35,8 @@ def add_parser(subparsers) -> None:
     p.add_argument("--namespace", default=None,
                    help="the suite's namespace (e.g. /lab1); default: the one whose gait/solution the bag holds")
     p.add_argument("--model", type=Path, default=None, help="OpenSim model the planner used (default: gait.yaml's)")
-    p.add_argument("--edits", type=Path, default=None, help="model edits YAML the planner used")
+    p.add_argument("--edits", type=Path, action="append", default=None,
+                   help="model edits YAML the planner used (repeat for several, in its order)")
     p.add_argument("--config", type=Path, default=None, help="gait settings YAML (grf_threshold; default config/gait.yaml)")
     p.add_argument("--rtol", type=float, default=1e-6, help="relative tolerance (default 1e-6)")
     p.add_argument("--atol", type=float, default=1e-6, help="absolute tolerance, in each value's unit (default 1e-6)")

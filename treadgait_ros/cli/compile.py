@@ -31,7 +31,7 @@ def add_parser(subparsers) -> None:
                               description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--config", default=None, help="settings YAML (default config/gait.yaml)")
     p.add_argument("--model", default=None, help="OpenSim model (default: bundled 2D_gait.osim)")
-    p.add_argument("--edits", default=None, help=EDITS_HELP)
+    p.add_argument("--edits", action="append", default=None, help=EDITS_HELP)
     p.add_argument("--split-belts", action="store_true", help="the split-belt problem too")
     p.add_argument("--grades", action="store_true", help="the graded problems too (--incline, incline_cmd)")
     p.add_argument("--transitions", action="store_true",

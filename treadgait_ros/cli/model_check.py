@@ -27,7 +27,8 @@ def add_parser(subparsers) -> None:
     p.add_argument("--states", type=int, help="number of random states (default: config)")
     p.add_argument("--seed", type=int, help="random seed (default: config)")
     p.add_argument("--json", action="store_true", help="one JSON object on stdout")
-    p.add_argument("--edits", help="YAML file of model edits (config/model_edits_example.yaml)")
+    p.add_argument("--edits", action="append",
+                   help="YAML file of model edits (config/model_edits_example.yaml); repeat to apply several in order")
     p.add_argument("--scale-muscle", action="append", metavar="NAME=FACTOR",
                    help="scale a muscle's max isometric force (repeatable)")
     p.add_argument("--mass-scale", type=float, help="scale every body's mass and inertia")
@@ -39,7 +40,7 @@ def run(args: argparse.Namespace) -> int:
     settings = load_settings()
     edits = ModelEdits.from_args(args.scale_muscle, args.mass_scale)
     if args.edits:
-        edits = ModelEdits.from_yaml(args.edits).merged(edits)
+        edits = ModelEdits.from_yamls(args.edits).merged(edits)
     model = load_model(args.model, edits)
     n = settings["states"] if args.states is None else args.states
     seed = settings["seed"] if args.seed is None else args.seed

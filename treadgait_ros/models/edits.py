@@ -99,6 +99,15 @@ class ModelEdits:
                    **{what: params.get(what) or {} for what in SCALE_MAPS})
 
     @classmethod
+    def from_yamls(cls, paths) -> ModelEdits | None:
+        """The edits of YAML files applied in order, each after the ones before (merged); None
+        for none."""
+        edits = None
+        for path in paths:
+            edits = cls.from_yaml(path) if edits is None else edits.merged(cls.from_yaml(path))
+        return edits
+
+    @classmethod
     def from_args(cls, muscle_scales: list[str] | None = None,
                   mass_scale: float | None = None) -> ModelEdits:
         """From command-line strings "muscle=factor" and an optional mass scale."""

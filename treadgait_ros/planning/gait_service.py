@@ -85,14 +85,15 @@ class GaitService:
 
     @classmethod
     def from_files(cls, config: str | Path | Sequence[str | Path] | None = None, model_file: str | Path | None = None,
-                   edits_file: str | Path | None = None, cache_folder: str | Path | None = None,
-                   **overrides) -> GaitService:
-        """From gait settings YAMLs laid in order over config/gait.yaml (None: that file alone), a model file and an edits YAML
-        replacing its defaults, and settings overrides (None values keep the file's)."""
+                   edits_file: str | Path | Sequence[str | Path] | None = None,
+                   cache_folder: str | Path | None = None, **overrides) -> GaitService:
+        """From gait settings YAMLs laid in order over config/gait.yaml (None: that file alone), a model file and
+        model edits YAMLs applied in order (ModelEdits.from_yamls) replacing its defaults, and settings overrides
+        (None values keep the file's)."""
         settings = load_gait_settings(layered_parameters(config, "gait.yaml", "treadgait_gait")).with_overrides(
             model_file=Path(model_file) if model_file else None, **overrides)
-        edits = ModelEdits.from_yaml(edits_file) if edits_file else None
-        return cls(settings, edits, cache_folder)
+        files = [edits_file] if isinstance(edits_file, (str, Path)) else edits_file or []
+        return cls(settings, ModelEdits.from_yamls(files), cache_folder)
 
     def with_settings(self, **overrides) -> GaitService:
         """A service with some settings changed (checked; InputError names a bad value). The

@@ -38,8 +38,16 @@ def write_validation(out: Path, model, v: Validation) -> list[Path]:
     return paths
 
 
+def edits_summary(edits: dict) -> str:
+    """The edits that change the model (ModelEdits.as_dict), in one line."""
+    changed = {k: v for k, v in edits.items() if v not in ({}, [], 1.0)}
+    return "; ".join(f"{k} {v}" for k, v in changed.items())
+
+
 def _markdown(r: dict) -> str:
     lines = [f"# Validation against human walking ({r['surface']}, {r['intervals']} intervals)", "",
+             f"Model: {r['model_file']}" + (f", edits {edits_summary(r['model_edits'])}" if r["model_edits"] else ", unedited")
+             + ".", "",
              f"Human reference: {r['human_reference']}. Leg length of the model {r['leg_length_m']:.3f} m; "
              f"a measure is within the human range when |z| <= 2 (z = (predicted - mean) / SD).", "",
              f"Within range: {r['within']} of {r['compared']} comparisons.", ""]

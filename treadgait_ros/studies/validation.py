@@ -57,6 +57,8 @@ def validate(service, speeds, kind, progress=None) -> Validation:
                      "peak_thigh_extension_deg": human_thigh_extension(humans[v])} for v in asked]
     report = {
         "surface": str(kind), "intervals": service.settings.intervals, "leg_length_m": legs,
+        "model_file": str(service.settings.model_file),
+        "model_edits": service.edits.as_dict() if service.edits else None,
         "human_reference": HUMAN_REFERENCE,
         "compared": sum(len(c) for c in comparisons.values()),
         "within": sum(c["within"] for cs in comparisons.values() for c in cs.values()),
