@@ -151,8 +151,8 @@ def test_validate_writes_its_report_figures_and_predictions(validated):
 
 def test_the_report_names_the_edits_that_change_the_model(repo):
     edits = ModelEdits.from_yamls([repo / "config" / "model_edits_heel_pads.yaml"]).as_dict()
-    assert edits_summary(edits) == ("contact_dissipation_scale {'contactHeel_r': 0.5, 'contactHeel_l': 0.5, "
-                             "'contactFront_r': 0.5, 'contactFront_l': 0.5}")
+    assert edits_summary(edits) == ("contact_dissipation_scale {'contactHeel_r': 0.375, 'contactHeel_l': 0.375, "
+                             "'contactFront_r': 0.375, 'contactFront_l': 0.375}")
 
 
 def test_validate_measures_are_the_predictions_own(validated, service):
@@ -167,14 +167,14 @@ def test_validate_measures_are_the_predictions_own(validated, service):
     assert p["cadence_steps_per_min"] == pytest.approx(60.0 / m["step_time_s"])
     assert p["peak_hip_extension_deg"] == pytest.approx(m["peak_hip_extension_deg"])
     assert p["first_peak_vgrf_bw"] <= m["peak_vgrf_bw"] + 1e-9
-    assert 0.5 < p["stance_fraction"] < 0.8
-    assert p["double_support_fraction"] == pytest.approx(2 * (p["stance_fraction"] - 0.5))
+    assert p["stance_fraction"] == pytest.approx(m["stance_time_r_s"] / m["stride_time_s"]) and 0.5 < p["stance_fraction"] < 0.8
+    assert p["double_support_fraction"] == pytest.approx(2 * (p["stance_fraction"] - 0.5))   # symmetric gait
 
 
 def test_a_coarse_prediction_measures_from_its_own_curves(service):
     surface = service.surface(1.0, SurfaceKind.TREADMILL)
     result = service.predict(surface)
-    p = human_measures(service.model, result, service.settings.grf_threshold)
+    p = human_measures(service.model, result)
     pct, vgrf = cycle_curves(service.model, result)["vgrf_r"]
     assert max(p["first_peak_vgrf_bw"], p["second_peak_vgrf_bw"]) == pytest.approx(vgrf.max())
     assert p["knee_flexion_at_contact_deg"] == pytest.approx(-cycle_curves(service.model, result)["knee_angle_r"][1][0])

@@ -23,16 +23,17 @@ TRENDS = ("step_length_m", "step_time_s", "cadence_steps_per_min", "first_peak_v
           "peak_ankle_plantarflexion_deg", "peak_knee_flexion_deg", "stance_fraction", "double_support_fraction")
 
 
-def human_measures(model, result, threshold_n: float) -> dict:
+def human_measures(model, result) -> dict:
     """The measures people report, of one GaitResult (symmetric gait: the left foot is the right
-    half a cycle later). threshold_n: vertical GRF [N] above which a foot is on the ground."""
+    half a cycle later; its foot on the ground where the vertical GRF exceeds the settings'
+    grf_threshold, as in its measures)."""
     m = result.measures
     curves = cycle_curves(model, result)
     pct, vgrf = curves["vgrf_r"]
-    on = vgrf * model.weight >= threshold_n
-    loading = int(np.argmax(on))   # the cycle starts at heel strike: loaded from here on
-    off = np.flatnonzero(~on[loading:])
-    stance = float(pct[loading + off[0]] / 100.0) if off.size else 1.0
+    # stance and double support from the threshold crossings' times (metrics.asymmetry), not
+    # from the curves' 1 % grid: a grid point of double support is 0.02 of the cycle, about one
+    # human SD
+    stance = m["stance_time_r_s"] / m["stride_time_s"]
     first = pct <= 50.0 * stance
     loaded = pct <= 100.0 * stance
     return {"step_length_m": m["step_length_m"], "step_time_s": m["step_time_s"],
@@ -45,7 +46,7 @@ def human_measures(model, result, threshold_n: float) -> dict:
             "first_peak_vgrf_bw": float(vgrf[first].max()),
             "second_peak_vgrf_bw": float(vgrf[loaded & ~first].max()) if (loaded & ~first).any() else float("nan"),
             "peak_posterior_grf_bw": m["peak_posterior_grf_bw"], "peak_anterior_grf_bw": m["peak_anterior_grf_bw"],
-            "stance_fraction": stance, "double_support_fraction": max(0.0, 2.0 * (stance - 0.5))}
+            "stance_fraction": float(stance), "double_support_fraction": 2.0 * m["double_support_r_s"] / m["stride_time_s"]}
 
 
 def human_thigh_extension(human: HumanAtSpeed) -> float:

@@ -49,7 +49,7 @@ def validate(service, speeds, kind, progress=None) -> Validation:
     for v in all_speeds:
         results[v] = service.predict(surfaces[v], None, progress(f"{kind} {v:g} m/s") if progress else None)
         humans[v] = human.at_speed(v, legs)
-        predicted[v] = human_measures(model, results[v], service.settings.grf_threshold)
+        predicted[v] = human_measures(model, results[v])
     ref_curves = reference_curves(model, predictor.reference, predictor.structure)
     comparisons = {v: compare(predicted[v], humans[v]) for v in all_speeds}
     asked = sorted({float(v) for v in speeds})   # the trends: over the requested speeds only
