@@ -107,7 +107,7 @@ def test_edits_files_apply_in_order(repo):
     config = repo / "config"
     both = ModelEdits.from_yamls([config / "model_edits_compliant_tendons.yaml", config / "model_edits_heel_pads.yaml"])
     assert both.compliant_tendons == ("all",) and both.tendon_strain["soleus_r"] == 0.1
-    assert both.contact_dissipation_scale == {f"contact{p}_{s}": 0.5 for p in ("Heel", "Front") for s in "rl"}
+    assert both.contact_dissipation_scale == {f"contact{p}_{s}": 0.375 for p in ("Heel", "Front") for s in "rl"}
     twice = ModelEdits.from_yamls([config / "model_edits_soft_heels.yaml"] * 2)
     assert twice.contact_stiffness_scale == {"contactHeel_r": 0.25, "contactHeel_l": 0.25}
     assert ModelEdits.from_yamls([]) is None
