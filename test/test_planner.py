@@ -233,7 +233,11 @@ def test_sigint_during_a_solve_stops_promptly_without_a_cache_entry(tmp_path, pr
     (("-p", "model_file:=no_such_model.osim"), "planner: error: "),
     (("-p", "intervals:=8.5"), "planner: error: parameter 'intervals':"),
     (("-p", "warmup_speed:=5.0"), "planner: error: parameter 'warmup_speed' 5.0 m/s is outside the admissible range"),
-], ids=["rate", "model", "type", "warmup"])
+    # a list of edits files: the first is read, the second named as missing
+    (("-p", f"model_edits:=[{REPO / 'config' / 'model_edits_heel_pads.yaml'}, no_such_edits.yaml]"),
+     "planner: error: model edits file not found: no_such_edits.yaml"),
+    (("-p", "model_edits:=[1, 2]"), "planner: error: parameter 'model_edits' must be a file or a list of files, got [1, 2]"),
+], ids=["rate", "model", "type", "warmup", "edits", "edits_type"])
 def test_bad_parameters_exit_2(tmp_path, args, expected):
     planner = node("planner", tmp_path, *args)
     assert planner.wait(30.0) == 2

@@ -59,15 +59,17 @@ def declare_gait_settings(node, limits_description: str, dynamic: bool = False):
     return gait.with_overrides(speed_limits=speed_limits_value(limits))
 
 
-def declare(node, name: str, default, description: str, *, low=None, high=None, dynamic: bool = False):
+def declare(node, name: str, default, description: str, *, low=None, high=None, dynamic: bool = False,
+            any_type: bool = False):
     """Declare a parameter of node: its value. The descriptor carries the description, the
     admissible range [low, high] (numbers) and read_only unless `dynamic` (then the node's
-    set-parameters callback decides). A value of the wrong type (e.g. 20 for a float) or out of
+    set-parameters callback decides); `any_type`: the value may have another type than the
+    default's (the caller checks it). A value of the wrong type (e.g. 20 for a float) or out of
     range is an InputError naming the parameter."""
     from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
     from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 
-    descriptor = ParameterDescriptor(description=description, read_only=not dynamic)
+    descriptor = ParameterDescriptor(description=description, read_only=not dynamic, dynamic_typing=any_type)
     if low is not None:
         if isinstance(default, int) and not isinstance(default, bool):
             descriptor.integer_range = [IntegerRange(from_value=int(low), to_value=int(high), step=1)]

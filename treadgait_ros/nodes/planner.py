@@ -99,13 +99,22 @@ def _model_file(value: str) -> Path:
     return path if path.is_file() else DATA_DIR / value
 
 
+def _edits_files(value) -> list[str]:
+    """The model_edits parameter as a list of files: one file, a list of them, or empty."""
+    files = [value] if isinstance(value, str) else value
+    if not isinstance(files, list) or not all(isinstance(f, str) for f in files):
+        raise InputError(f"parameter 'model_edits' must be a file or a list of files, got {value!r}")
+    return [f for f in files if f]
+
+
 class PlannerNode(Node):
     """Raises TreadgaitError at construction for a bad parameter, settings file or model."""
 
     def __init__(self):
         super().__init__("planner")
         model_file = declare(self, "model_file", "", ".osim model (path or under treadgait_ros/data); empty: gait.yaml's")
-        edits_file = declare(self, "model_edits", "", "model edits YAML (models.ModelEdits); empty: none")
+        edits_files = declare(self, "model_edits", "", "model edits YAML (models.ModelEdits), or a list of them "
+                              "applied in order (as repeated --edits); empty: none", any_type=True)
         gait = declare_gait_settings(self, "[lower, upper] m/s of admissible commands (run time: at once)",
                                      dynamic=True)
         intervals = declare(self, "intervals", gait.intervals, "mesh intervals of a half cycle (run time: next solve)",
@@ -123,7 +132,7 @@ class PlannerNode(Node):
         warmup = declare(self, "warmup_speed", 0.0, "m/s solved (or read from the cache) and played at startup; 0: none")
         settings = gait.with_overrides(intervals=intervals, tolerance=tolerance,
                                        model_file=_model_file(model_file) if model_file else None)
-        edits = ModelEdits.from_yaml(edits_file) if edits_file else None
+        edits = ModelEdits.from_yamls(_edits_files(edits_files))
         self.service = GaitService(settings, edits, cache_folder)
         warmup = self.service.surface(warmup, what="parameter 'warmup_speed'") if warmup else None
         self.model = self.service.model
