@@ -103,10 +103,11 @@ def playback_jumps(times, angles, reports: list[tuple[float, str]]) -> PlaybackJ
     if t.size < 4:
         return PlaybackJumps([], float("nan"), float("nan"))
     dt = np.diff(t)
+    tick = np.median(dt)
     velocity = np.diff(q, axis=0) / dt[:, None]
     acceleration = np.diff(velocity, axis=0) / (0.5 * (dt[1:] + dt[:-1]))[:, None]
-    jump = np.max(np.abs(acceleration), axis=1) * np.median(dt) ** 2
-    on_time = np.abs(dt - np.median(dt)) < 0.5 * np.median(dt)
+    jump = np.max(np.abs(acceleration), axis=1) * tick ** 2
+    on_time = np.abs(dt - tick) < 0.5 * tick
     on_time = on_time[1:] & on_time[:-1]
     first, last = t[:-2], t[2:]   # the samples a jump spans
 
@@ -127,6 +128,7 @@ def playback_jumps(times, angles, reports: list[tuple[float, str]]) -> PlaybackJ
 
     steady = on_time & gait_at(first) & gait_at(last) & ~inside & ~swapped
     steady_max = _largest(jump, steady)
-    out = [TransitionJumps(label, a, b, _largest(jump, within(a, b)), steady_max, int(within(a, b).sum()),
-                           int(steady.sum())) for label, a, b in windows]
+    masks = [(label, a, b, within(a, b)) for label, a, b in windows]
+    out = [TransitionJumps(label, a, b, _largest(jump, kept), steady_max, int(kept.sum()), int(steady.sum()))
+           for label, a, b, kept in masks]
     return PlaybackJumps(out, steady_max, _largest(jump, swapped & ~inside))

@@ -10,6 +10,7 @@ from pathlib import Path
 from treadgait_ros.io.atomic import write_atomic
 from treadgait_ros.io.gait_files import write_gait_result
 from treadgait_ros.metrics.human_reference import fukuchi_subject
+from treadgait_ros.models.edits import ModelEdits
 from treadgait_ros.plotting.validation_figure import curves_figure, trends_figure
 from treadgait_ros.studies.validation import Validation
 
@@ -40,7 +41,8 @@ def write_validation(out: Path, model, v: Validation) -> list[Path]:
 
 def edits_summary(edits: dict) -> str:
     """The edits that change the model (ModelEdits.as_dict), in one line."""
-    changed = {k: v for k, v in edits.items() if v not in ({}, [], 1.0)}
+    identity = ModelEdits().as_dict()
+    changed = {k: v for k, v in edits.items() if v != identity[k]}
     return "; ".join(f"{k} {v}" for k, v in changed.items())
 
 
