@@ -418,6 +418,10 @@ def test_ramp_plays_the_cached_transition_without_a_jump(tmp_path, seeded, capsy
     t = np.array([s for s, _, _ in joints])
     q = np.array([p[rotational] for _, p, _ in joints])
     qd = np.array([v[rotational] for _, _, v in joints])
+    # from the first played gait sample: before the warm-up gait is adopted the planner stands
+    # at rest (zero speeds), and under a loaded suite a play tick can come first (CI, stop 34)
+    played = int(np.argmax(np.any(qd != 0.0, axis=1)))
+    t, q, qd = t[played:], q[played:], qd[played:]
     dt = np.diff(t)
     unexplained = np.max(np.abs(np.diff(q, axis=0) - 0.5 * (qd[1:] + qd[:-1]) * dt[:, None]), axis=1)
     on_time = np.abs(dt - np.median(dt)) < 0.5 * np.median(dt)   # a late tick's step is longer: not a jump
