@@ -1,17 +1,25 @@
 # Predictive gait on a treadmill and overground (paper, Fig. 2b; ../shared notes on the formulation).
-# The defaults are the settings that bring predictions closest to human walking, as measured (README,
-# "Human walking data"): anatomical coordinate ranges, effort + metabolic energy + trunk stability +
+# The defaults are the settings and the model that bring predictions closest to human walking, as
+# measured (README, "Human walking data"): the bundled model with compliant tendons and heel-pad
+# contacts (model_edits), anatomical coordinate ranges, effort + metabolic energy + trunk stability +
 # joint accelerations per distance. config/paper_gait.yaml, laid over this file, is the paper's own
-# problem (Moco's 2D example's bounds and effort alone; `treadgait study` lays it). 2026-12-21,
-# `treadgait validate`, 50 intervals, treadmill, cold: 44 of 52 measures within the bundled human
-# ranges (paper_gait.yaml: 38), 11 of 13 speed trends the human way (6), RMSE to the reference motion
-# hip / knee / ankle 5.0 / 2.9 / 2.3 deg (4.4 / 6.8 / 7.1; the paper 5.5 / 6.5 / 8.5), first vertical
-# GRF peak 1.28 BW at 1.2 m/s (1.56), step 0.613 -> 0.710 m from 1.2 to 1.8 m/s at 118 -> 152 steps a
-# minute. With --edits config/model_edits_compliant_tendons.yaml: 46 of 52, 11 of 13, 0.635 -> 0.741 m
-# (+17 %) at 113 -> 146 steps a minute. ROS parameter format. Angles deg, lengths m, times s, speeds m/s.
+# problem (the bundled model unedited, Moco's 2D example's bounds and effort alone; `treadgait study`
+# lays it). `treadgait validate`, 50 intervals, treadmill, cold (2026-12-24, with these model_edits):
+# 44 of 52 measures within the bundled human ranges, 10 of 13 speed trends the human way (the five
+# the realism issue names all), RMSE to the reference motion hip / knee / ankle 6.1 / 5.1 / 3.8 deg
+# (the paper 5.5 / 6.5 / 8.5), first vertical GRF peak 1.27 BW at 1.2 m/s, step 0.631 -> 0.770 m from
+# 1.2 to 1.8 m/s (+22 %) at 140 steps a minute at 1.8 m/s. Without model_edits (2026-12-21): 44 of
+# 52, 11 of 13, 5.0 / 2.9 / 2.3 deg, 0.613 -> 0.710 m at 152 a minute; paper_gait.yaml: 38, 6.
+# ROS parameter format. Angles deg, lengths m, times s, speeds m/s.
 treadgait_gait:
   ros__parameters:
     model_file: moco2d/2D_gait.osim                    # in treadgait_ros/data unless a path is given
+    model_edits:                                       # model edits YAMLs applied to it in order (in config/ unless a path
+      - model_edits_compliant_tendons.yaml             # is given; `--edits` adds more, `model_edits: []` in a --config file
+      - model_edits_heel_pads.yaml                     # leaves the bundled model as it is): compliant tendons, the Achilles
+                                                       # tendon's strain 0.1 (a longer step at speed); foot contacts that
+                                                       # dissipate what heel pads do (the second vertical GRF peak rises with
+                                                       # speed as people's). README, "Human walking data"
     reference_file: moco2d/referenceCoordinates.sto    # half a gait cycle, from Falisse et al. 2019
     scheme: radau                                      # Radau IIA, 3 points an interval: damps contact chatter
     intervals: 50

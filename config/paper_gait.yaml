@@ -9,6 +9,7 @@
 # ROS parameter format. Angles deg, accelerations m/s^2.
 treadgait_gait:
   ros__parameters:
+    model_edits: []                                    # the bundled model as the paper solved it (rigid tendons, its contacts)
     bounds:                                            # Moco's example
       pelvis_tilt: [-20.0, -10.0]
       hip_flexion_l: [-10.0, 60.0]

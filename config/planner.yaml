@@ -4,9 +4,9 @@
     gait_config: ""                # gait settings YAML (node treadgait_gait) laid over config/gait.yaml (only what it
                                    # changes, e.g. paper_gait.yaml); empty: config/gait.yaml
     model_file: ""                 # .osim, a path or under treadgait_ros/data; empty: gait.yaml's
-    model_edits: ""                # model edits YAML (see model_edits_example.yaml), or a list of them applied in
-                                   # order (as repeated --edits), e.g. [config/model_edits_compliant_tendons.yaml,
-                                   # config/model_edits_heel_pads.yaml]; empty: none
+    # model_edits: model edits YAMLs (a path or under config/; see model_edits_example.yaml), a list applied in
+    # order or one; default: the gait settings' model_edits (gait.yaml: [model_edits_compliant_tendons.yaml,
+    # model_edits_heel_pads.yaml]); "": the model file unedited
     # intervals, tolerance and speed_limits ([lo, hi] m/s; commands outside are rejected) default to
     # the gait settings' and may be set at run time (checked, then applied from the next solve)
     cache_folder: ~/.cache/treadgait_ros/planner   # solutions on disk, keyed by model, settings, speed

@@ -18,30 +18,22 @@ REPO = Path(__file__).resolve().parents[1]
 # no background compiles of every problem the suite builds (test_compiled_functions turns them on)
 os.environ.setdefault("TREADGAIT_COMPILE", "off")
 COARSE_INTERVALS = 8
+# config/gait.yaml on the bundled model unedited: the settings of coarse_gait, and the --config
+# and gait_config of the CLI calls and nodes that use it (the file says why)
+UNEDITED_CONFIG = REPO / "test" / "data" / "unedited_model.yaml"
 COARSE_SPEED = 1.0   # m/s, treadmill
-COARSE_GROUP = "coarse_gait"   # the xdist group of the files below
-COARSE_GAIT_FILES = {"test_gait.py", "test_gait_strategy.py", "test_planner.py", "test_planner_cache.py",
-                     "test_bag_validate.py", "test_ros_conventions.py", "test_live_view.py", "test_active_bounds.py",
-                     "test_cost_terms.py", "test_passive_torques.py",
-                     "test_treadmill_protocols.py"}
-
-
-LONGEST_FIRST = (COARSE_GROUP, "test_study.py", "test_sweep.py", "test_colcon_build.py")  # minutes each; the rest, seconds
-
-
-def _group(item) -> str:
-    name = item.path.name
-    return COARSE_GROUP if name in COARSE_GAIT_FILES else name
+# the test files of minutes, longest first (as measured on 2026-12-24): scripts/test.sh runs each
+# file on one worker (--dist loadfile) in this order, so that the two workers finish together;
+# the session fixtures below are solved once a worker. (xdist's loadgroup, which shared them
+# between files, groups nothing under pytest 9.2: pytest-xdist issue 1386.)
+LONGEST_FIRST = ("test_gait_strategy.py", "test_sweep.py", "test_validation.py", "test_treadmill_protocols.py",
+                 "test_planner.py", "test_gait.py", "test_study.py", "test_cost_terms.py", "test_colcon_build.py")
 
 
 def pytest_collection_modifyitems(config, items):
-    """One xdist group per test file, except the files that share `coarse_gait` (one group);
-    the longest groups first, so that two workers finish together (scripts/test.sh keeps this
-    order: --no-loadscope-reorder)."""
-    for item in items:
-        item.add_marker(pytest.mark.xdist_group(_group(item)))
-    rank = {group: i for i, group in enumerate(LONGEST_FIRST)}
-    items.sort(key=lambda item: rank.get(_group(item), len(rank)))
+    """The files of LONGEST_FIRST first, in its order; the rest (seconds each) after them."""
+    rank = {name: i for i, name in enumerate(LONGEST_FIRST)}
+    items.sort(key=lambda item: rank.get(item.path.name, len(rank)))
 
 
 @pytest.fixture(scope="session")
@@ -57,6 +49,11 @@ def shared() -> Path:
     if not path.is_dir():
         pytest.skip("../shared is not on this machine")
     return path
+
+
+def unedited_settings():
+    """config/gait.yaml with test/data/unedited_model.yaml laid over it: the bundled model unedited."""
+    return load_gait_settings(layered_parameters(UNEDITED_CONFIG, "gait.yaml", "treadgait_gait"))
 
 
 def paper_settings():
@@ -78,8 +75,9 @@ def paper_gait():
 @pytest.fixture(scope="session")
 def coarse_gait():
     """(settings, model, GaitResult): treadmill at COARSE_SPEED m/s on COARSE_INTERVALS mesh
-    intervals with the default settings, predicted from its tracking solution; converged."""
-    settings = load_gait_settings().with_overrides(intervals=COARSE_INTERVALS)
+    intervals with the default settings on the bundled model unedited (unedited_settings),
+    predicted from its tracking solution; converged."""
+    settings = unedited_settings().with_overrides(intervals=COARSE_INTERVALS)
     model = settings.load_model()
     result = GaitPredictor(model, settings).predict(Surface("treadmill", COARSE_SPEED))
     assert result.measures["converged"], result.measures["status"]

@@ -8,7 +8,7 @@ import struct
 import numpy as np
 import pytest
 
-from conftest import COARSE_SPEED
+from conftest import COARSE_SPEED, UNEDITED_CONFIG
 from mcap.reader import make_reader
 from rosbags.rosbag2 import Reader as RosbagsReader
 
@@ -30,7 +30,7 @@ T0 = 1_700_000_000_000_000_000  # ns
 def solved(coarse_gait):
     """(model, GaitSolution fields) of one small solve."""
     settings, model, result = coarse_gait
-    name = model_id(settings.model_file, None, settings.conditional_switch_width)
+    name = model_id(settings.model_file, model.edits, settings.conditional_switch_width)
     return model, solution_fields(model, plan_from_result(result), name)
 
 
@@ -67,7 +67,7 @@ def write_bag(path, fields_list, extra_topic=False, crashed=None):
 def test_recorded_solutions_agree(tmp_path, solved, capsys):
     _, fields = solved
     bag = write_bag(tmp_path / "bag", [fields, {**fields, "from_cache": True}], extra_topic=True)
-    assert treadgait(["bag-validate", str(bag), "--plots", str(tmp_path / "plots")]) == 0
+    assert treadgait(["bag-validate", str(bag), "--config", str(UNEDITED_CONFIG), "--plots", str(tmp_path / "plots")]) == 0
     out = capsys.readouterr().out
     assert "2 gait solutions" in out and out.count(f"{COARSE_SPEED:.3f} m/s") == 2 and "DISAGREES" not in out
     assert (tmp_path / "plots" / "gait.png").stat().st_size > 10_000
@@ -81,14 +81,14 @@ def test_a_changed_measure_or_grf_is_reported(tmp_path, solved, capsys):
     grf = fields["grf_right"].copy()
     grf[3, 2] += 1.0                                                      # 1 N on one sample
     bag = write_bag(tmp_path / "bag", [fields, {**fields, "measure_values": values}, {**fields, "grf_right": grf}])
-    assert treadgait(["bag-validate", str(bag), "--json"]) == 1
+    assert treadgait(["bag-validate", str(bag), "--config", str(UNEDITED_CONFIG), "--json"]) == 1
     report = json.loads(capsys.readouterr().out)
     assert [r["agrees"] for r in report["results"]] == [True, False, False]
     assert report["results"][1]["worst"] == "step_length_m"
     bad = {row["name"]: row for row in report["results"][2]["rows"] if not row["agrees"]}
     assert list(bad) == ["grf_max_gap_n"] and bad["grf_max_gap_n"]["recomputed"] == pytest.approx(1.0)
     # a tolerance wide enough for the tampering accepts the bag
-    assert treadgait(["bag-validate", str(bag), "--atol", "2.0"]) == 0
+    assert treadgait(["bag-validate", str(bag), "--config", str(UNEDITED_CONFIG), "--atol", "2.0"]) == 0
 
 
 def test_strategy_fields_are_checked(tmp_path, solved, capsys):
@@ -98,7 +98,7 @@ def test_strategy_fields_are_checked(tmp_path, solved, capsys):
     assert fields["starts_tried"] >= 1 and 1 <= fields["starts_converged"] <= fields["starts_tried"]
     bag = write_bag(tmp_path / "bag", [{**fields, "objective": fields["objective"] * 1.01},
                                        {**fields, "starts_converged": 0}])
-    assert treadgait(["bag-validate", str(bag), "--json"]) == 1
+    assert treadgait(["bag-validate", str(bag), "--config", str(UNEDITED_CONFIG), "--json"]) == 1
     report = json.loads(capsys.readouterr().out)
     bad = [[row["name"] for row in r["rows"] if not row["agrees"]] for r in report["results"]]
     assert bad == [["objective"], ["starts_converged", "starts_converged_of_tried"]]
@@ -119,7 +119,7 @@ def test_bad_input_exits_2_or_1(tmp_path, solved, case, capsys):
         values = [v for n, v in zip(fields["measure_names"], fields["measure_values"]) if n != "peak_vgrf_bw"]
         bag, code, text = write_bag(tmp_path / "bag", [{**fields, "measure_names": names, "measure_values": values}]), \
             1, "peak_vgrf_bw: recomputed"
-    assert treadgait(["bag-validate", str(bag)]) == code
+    assert treadgait(["bag-validate", str(bag), "--config", str(UNEDITED_CONFIG)]) == code
     captured = capsys.readouterr()
     assert text in captured.out + captured.err
 
@@ -148,7 +148,7 @@ def test_a_bag_cut_short_is_repaired_and_then_validates(tmp_path, solved, capsys
         assert {c.topic: c.msgcount for c in reader.connections} == {
             "/gait/solution": 3, "/treadmill/belt_speed_cmd": 1}
     assert [(m.topic, m.data, m.log_time_ns) for m in BagReader(crashed).read_all()] == before
-    assert treadgait(["bag-validate", str(crashed)]) == 0
+    assert treadgait(["bag-validate", str(crashed), "--config", str(UNEDITED_CONFIG)]) == 0
     # a second repair finds the bag complete and leaves its file alone
     assert treadgait(["bag-repair", str(crashed)]) == 0
     assert "complete, 4 messages" in capsys.readouterr().out
@@ -158,7 +158,7 @@ def test_a_file_that_is_not_mcap_is_named(tmp_path, capsys):
     folder = tmp_path / "bag"
     folder.mkdir()
     (folder / "bag_0.mcap").write_bytes(b"not a recording at all")
-    assert treadgait(["bag-validate", str(folder)]) == 2
+    assert treadgait(["bag-validate", str(folder), "--config", str(UNEDITED_CONFIG)]) == 2
     assert "bag_0.mcap': not an MCAP file" in capsys.readouterr().err
     assert treadgait(["bag-repair", str(folder)]) == 2
     assert "not an MCAP file" in capsys.readouterr().err

@@ -1,4 +1,5 @@
-"""Predictive gait on a treadmill and overground, on a coarse mesh so the suite stays quick.
+"""Predictive gait on a treadmill and overground, on a coarse mesh so the suite stays quick: the
+bundled model unedited at three speeds, and the default model (compliant tendons, heel pads).
 
 The full-resolution study (config/gait.yaml's mesh) is the benchmark `treadgait study`.
 """
@@ -27,14 +28,9 @@ GROUND = f"overground {COARSE_SPEED:g}"
 
 
 @pytest.fixture(scope="module")
-def model(coarse_gait):
-    return coarse_gait[1]
-
-
-@pytest.fixture(scope="module")
 def runs(coarse_gait):
-    """Treadmill at COARSE_SPEED, cold (conftest); 0.7 and 1.8 m/s and overground at
-    COARSE_SPEED from it."""
+    """On the bundled model unedited (conftest's coarse_gait): treadmill at COARSE_SPEED, cold;
+    0.7 and 1.8 m/s and overground at COARSE_SPEED from it."""
     settings, model, base = coarse_gait
     predictor = GaitPredictor(model, settings)
     out = {BASE: base}
@@ -44,19 +40,41 @@ def runs(coarse_gait):
     return out
 
 
-def test_every_prediction_converges(runs):
-    for label, r in runs.items():
+@pytest.fixture(scope="module")
+def default_runs():
+    """(model, runs) on the default model (config/gait.yaml's model_edits: compliant tendons,
+    heel pads): treadmill at COARSE_SPEED, cold, and overground at COARSE_SPEED from it."""
+    model = SETTINGS.load_model()
+    predictor = GaitPredictor(model, SETTINGS)
+    base = predictor.predict(Surface("treadmill", COARSE_SPEED))
+    return model, {BASE: base, GROUND: predictor.predict(Surface("overground", COARSE_SPEED), guess=base.half)}
+
+
+@pytest.fixture(scope="module")
+def models_runs(coarse_gait, runs, default_runs):
+    """(label, model, runs) of the bundled model unedited and of the default model."""
+    return [("unedited", coarse_gait[1], runs), ("default", *default_runs)]
+
+
+def _every_run(models_runs):
+    for name, model, runs in models_runs:
+        for label, r in runs.items():
+            yield f"{name}: {label}", model, r
+
+
+def test_every_prediction_converges(models_runs):
+    for label, _, r in _every_run(models_runs):
         assert r.measures["converged"], (label, r.measures["status"])
 
 
-def test_average_com_speed_relative_to_ground(runs):
-    for label, r in runs.items():
+def test_average_com_speed_relative_to_ground(models_runs):
+    for label, _, r in _every_run(models_runs):
         expected = r.surface.ground_speed
         assert abs(r.measures["mean_com_speed_ground_mps"] - expected) < 0.01, label
 
 
-def test_step_length_is_speed_times_step_time(runs):
-    for label, r in runs.items():
+def test_step_length_is_speed_times_step_time(models_runs):
+    for label, _, r in _every_run(models_runs):
         m = r.measures
         assert m["step_length_m"] == pytest.approx(r.surface.speed * m["step_time_s"], rel=0.01), label
 
@@ -69,45 +87,47 @@ def _scheme_average(time, values):
     return weights @ values / (time[-1] - time[0])
 
 
-def test_stride_average_vertical_grf_is_body_weight(model, runs):
+def test_stride_average_vertical_grf_is_body_weight(models_runs):
     """Vertical momentum returns to its start over a periodic stride, so the average vertical
     GRF is body weight: exactly for the scheme's quadrature, to a few per cent for the
     trapezoidal average of the samples that `mean_vgrf_bw` reports on this coarse mesh."""
-    bw = model.total_mass * 9.80665
-    for label, r in runs.items():
+    for label, model, r in _every_run(models_runs):
+        bw = model.total_mass * 9.80665
         vgrf = r.outputs["grf_r"][:, 1] + r.outputs["grf_l"][:, 1]
         assert _scheme_average(r.stride.time, vgrf) / bw == pytest.approx(1.0, abs=1e-3), label
         assert r.measures["mean_vgrf_bw"] == pytest.approx(1.0, abs=0.03), label
 
 
-def test_states_continuous_across_the_mirrored_boundary(model, runs):
+def test_states_continuous_across_the_mirrored_boundary(models_runs):
     """The second half starts where the first ended: x_right(T) = x_left(0) and so on, and
     the stride closes on itself (but for the forward translation)."""
-    s = gait_structure(model)
-    half = runs[BASE].half
-    pairs = [(path(model, c), path(model, s.mirror(c))) for c in model.coordinate_names
-             if c != s.forward_coordinate for path in (value_path, speed_path)]
-    pairs += [(activation_path(m), activation_path(s.mirror(m))) for m in model.muscle_names]
-    for name, mirror in pairs:
-        assert half[name][-1] == pytest.approx(half[mirror][0], abs=2e-3), name
-    stride = runs[BASE].stride
-    for name, _ in pairs:
-        assert stride[name][-1] == pytest.approx(stride[name][0], abs=2e-3), name
+    for name, model, runs in models_runs:
+        s = gait_structure(model)
+        half = runs[BASE].half
+        pairs = [(path(model, c), path(model, s.mirror(c))) for c in model.coordinate_names
+                 if c != s.forward_coordinate for path in (value_path, speed_path)]
+        pairs += [(activation_path(m), activation_path(s.mirror(m))) for m in model.muscle_names]
+        for a, mirror in pairs:
+            assert half[a][-1] == pytest.approx(half[mirror][0], abs=2e-3), (name, a)
+        stride = runs[BASE].stride
+        for a, _ in pairs:
+            assert stride[a][-1] == pytest.approx(stride[a][0], abs=2e-3), (name, a)
 
 
-def test_treadmill_is_overground_seen_from_the_belt(model, runs):
+def test_treadmill_is_overground_seen_from_the_belt(models_runs):
     """Same cost and constraints, contact on a moving belt vs fixed ground: the same motion.
     The overground solve starts from the treadmill optimum moved into the ground frame; it is
     already optimal there (Galilean invariance of contact and dynamics)."""
-    tm, og = runs[BASE], runs[GROUND]
-    for joint in ("hip_flexion_r", "knee_angle_r", "ankle_angle_r"):
-        name = value_path(model, joint)
-        assert rmse(np.rad2deg(tm.stride[name]), np.rad2deg(og.stride[name])) < 1.0, joint
-    bw = model.total_mass * 9.80665
-    for axis in (0, 1):
-        assert rmse(tm.outputs["grf_r"][:, axis], og.outputs["grf_r"][:, axis]) / bw < 0.02
-    assert og.measures["objective"] == pytest.approx(tm.measures["objective"], rel=1e-6)
-    assert og.measures["iterations"] <= 5
+    for name, model, runs in models_runs:
+        tm, og = runs[BASE], runs[GROUND]
+        for joint in ("hip_flexion_r", "knee_angle_r", "ankle_angle_r"):
+            path = value_path(model, joint)
+            assert rmse(np.rad2deg(tm.stride[path]), np.rad2deg(og.stride[path])) < 1.0, (name, joint)
+        bw = model.total_mass * 9.80665
+        for axis in (0, 1):
+            assert rmse(tm.outputs["grf_r"][:, axis], og.outputs["grf_r"][:, axis]) / bw < 0.02, name
+        assert og.measures["objective"] == pytest.approx(tm.measures["objective"], rel=1e-6), name
+        assert og.measures["iterations"] <= 5, name
 
 
 def test_speed_trends_of_the_paper(runs):
@@ -128,8 +148,9 @@ def _cli(*args, timeout=600):
                           capture_output=True, text=True, timeout=timeout)
 
 
-def test_cli_predict_from_a_guess(tmp_path, runs):
-    guess = write_solution(runs[BASE].half, tmp_path / "guess.json")
+def test_cli_predict_from_a_guess(tmp_path, default_runs):
+    """`predict` on the default model from that model's coarse optimum as the guess."""
+    guess = write_solution(default_runs[1][BASE].half, tmp_path / "guess.json")
     out = tmp_path / "p13"
     proc = _cli("--belt-speed", "1.3", "--intervals", str(COARSE_INTERVALS), "--guess", str(guess), "--out", str(out), "--json")
     assert proc.returncode == 0, proc.stderr

@@ -439,12 +439,13 @@ def test_the_conditional_switch_width_is_the_models(coarse_gait):
     positive names itself."""
     settings, model, _ = coarse_gait
     width = settings.conditional_switch_width
-    wide = GaitService(settings.with_overrides(conditional_switch_width=0.2))
+    unedited = settings.with_overrides(model_edits=())   # ids without the default edits' suffix
+    wide = GaitService(unedited.with_overrides(conditional_switch_width=0.2))
     assert wide.model.switch_width == 0.2 and {w for *_, w in wide.model.conditional_switches()} == {0.2}
     default = GaitService(settings, model=model)
     assert wide.model_id == model_id(settings.model_file) + "+switch@0.2"
-    assert default.model_id == model_id(settings.model_file, None, width)
-    assert GaitService(settings.with_overrides(conditional_switch_width=SWITCH_WIDTH)).model_id == \
+    assert default.model_id == model_id(settings.model_file, model.edits, width)
+    assert GaitService(unedited.with_overrides(conditional_switch_width=SWITCH_WIDTH)).model_id == \
         model_id(settings.model_file)
     assert default.with_settings(conditional_switch_width=0.2).model.switch_width == 0.2
     with pytest.raises(InputError, match=re.escape(f"ramp over {width!r}, the settings' conditional_switch_width is 0.2")):

@@ -38,10 +38,12 @@ def impact_loss(model, speed: float) -> float:
 
 @pytest.fixture(scope="module")
 def dissipations(repo):
-    """(bundled, edited) heel dissipation of the gait model [s/m], and the block model."""
+    """(bundled, edited) heel dissipation of the gait model [s/m], and the block model: the
+    edited is the default model's (config/gait.yaml's model_edits end with the heel pads)."""
     settings = load_gait_settings()
-    bundled = settings.load_model()
-    edited = settings.load_model(ModelEdits.from_yaml(repo / "config" / "model_edits_heel_pads.yaml"))
+    assert settings.model_edits[-1] == repo / "config" / "model_edits_heel_pads.yaml"
+    bundled = settings.load_model(ModelEdits())
+    edited = settings.load_model()
     heel = bundled.contact_names.index("contactHeel_r")
     block = load_model(load_block_study().model_file)
     assert block.spec.contacts[0].dissipation == bundled.spec.contacts[heel].dissipation == 2.0

@@ -12,7 +12,7 @@ import pytest
 import yaml
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
-from conftest import COARSE_INTERVALS, COARSE_SPEED, REPO
+from conftest import COARSE_INTERVALS, COARSE_SPEED, REPO, UNEDITED_CONFIG
 from ros_env import TOPIC_TYPES, node, probe, requires_msgs  # noqa: F401 (probe: fixture)
 from treadgait_ros.cli.main import main as treadgait
 from treadgait_ros.errors import InputError
@@ -111,6 +111,7 @@ def test_live_view_serves_the_planner_topics_as_published(tmp_path, coarse_gait,
     params = tmp_path / "planner.yaml"
     params.write_text(yaml.safe_dump({"/**": {"ros__parameters": {
         "intervals": COARSE_INTERVALS, "cache_folder": str(cache), "warmup_speed": COARSE_SPEED,
+        "gait_config": str(UNEDITED_CONFIG),
         "live_view": True, "live_port": port}}}))
     planner = node("planner", tmp_path, "--params-file", str(params))
     descriptions = probe.subscribe(String, "/robot_description", LATCHED)

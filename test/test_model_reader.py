@@ -103,7 +103,7 @@ def test_edits_from_yaml_scale_mass_and_muscles(repo, gait):
 
 def test_edits_files_apply_in_order(repo):
     """`--edits A --edits B` (ModelEdits.from_yamls, GaitService.from_files): B after A, factors
-    multiplying; none is no edit."""
+    multiplying, both after the settings' model_edits; none is no edit."""
     config = repo / "config"
     both = ModelEdits.from_yamls([config / "model_edits_compliant_tendons.yaml", config / "model_edits_heel_pads.yaml"])
     assert both.compliant_tendons == ("all",) and both.tendon_strain["soleus_r"] == 0.1
@@ -112,7 +112,10 @@ def test_edits_files_apply_in_order(repo):
     assert twice.contact_stiffness_scale == {"contactHeel_r": 0.25, "contactHeel_l": 0.25}
     assert ModelEdits.from_yamls([]) is None
     service = GaitService.from_files(edits_file=[config / "model_edits_soft_heels.yaml"] * 2)
-    assert service.edits == twice
+    assert service.edits == both.merged(twice)   # config/gait.yaml's model_edits first
+    assert service.model.spec.contacts == both.merged(twice).apply(read_osim(GAIT_MODEL)).contacts
+    paper = GaitService.from_files("paper_gait.yaml", edits_file=[config / "model_edits_soft_heels.yaml"] * 2)
+    assert paper.edits == twice and paper.settings.model_edits == (config / "model_edits_soft_heels.yaml",) * 2
 
 
 def test_contact_edits_equal_the_same_change_in_the_file(repo, gait, tmp_path):

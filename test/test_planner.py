@@ -15,6 +15,7 @@ import pytest
 import yaml
 from rosbags.rosbag2 import Reader as RosbagsReader
 
+from conftest import UNEDITED_CONFIG
 from ros_env import REPO, TOPIC_TYPES, node, probe, requires_msgs, wait_until  # noqa: F401 (probe: fixture)
 from treadgait_ros.recording.typestore import bag_typestore
 from treadgait_ros.visualization.foxglove_layout import layout_topics
@@ -51,7 +52,7 @@ def seeded(tmp_path_factory, coarse_gait):
 def params_file(tmp_path, cache_folder, **extra):
     """A planner params file in tmp_path: the test mesh, the given cache."""
     path = tmp_path / "planner.yaml"
-    values = {"intervals": INTERVALS, "cache_folder": str(cache_folder), **extra}
+    values = {"intervals": INTERVALS, "cache_folder": str(cache_folder), "gait_config": str(UNEDITED_CONFIG), **extra}
     path.write_text(yaml.safe_dump({"planner": {"ros__parameters": values}}))
     return path
 
@@ -228,14 +229,32 @@ def test_sigint_during_a_solve_stops_promptly_without_a_cache_entry(tmp_path, pr
     assert not list(folder.glob("*/speed_*.json")) and not list(folder.glob("*/.tmp-*"))
 
 
+def test_the_planner_runs_the_default_model_unless_told(tmp_path):
+    """With neither gait_config nor model_edits the planner runs config/gait.yaml's model, the
+    bundled model with its model_edits (the id names the edits, as `treadgait predict`'s);
+    model_edits "" runs the model file unedited. Nothing is solved."""
+    from treadgait_ros.planning import GaitService, model_id
+
+    default = GaitService.from_files()
+    assert "+edits@" in default.model_id
+    unedited = model_id(default.settings.model_file, None, default.settings.conditional_switch_width)
+    for args, expected in (((), default.model_id), (("-p", 'model_edits:=""'), unedited)):
+        planner = node("planner", tmp_path, "-p", f"cache_folder:={tmp_path / 'cache'}", *args,
+                       name=f"planner{len(args)}")
+        try:
+            planner.wait_for_output(f"[planner]: planner for {expected}: ", timeout=30.0)
+        finally:
+            assert planner.stop() == 0, planner.output()
+
+
 @pytest.mark.parametrize(("args", "expected"), [
     (("-p", "playback_rate:=0.0"), "planner: error: parameter 'playback_rate' must lie in [0.1, 1000.0], got 0.0"),
     (("-p", "model_file:=no_such_model.osim"), "planner: error: "),
     (("-p", "intervals:=8.5"), "planner: error: parameter 'intervals':"),
     (("-p", "warmup_speed:=5.0"), "planner: error: parameter 'warmup_speed' 5.0 m/s is outside the admissible range"),
-    # a list of edits files: the first is read, the second named as missing
+    # a list of edits files: the missing one named
     (("-p", f"model_edits:=[{REPO / 'config' / 'model_edits_heel_pads.yaml'}, no_such_edits.yaml]"),
-     "planner: error: model edits file not found: no_such_edits.yaml"),
+     "planner: error: model_edits: no such model edits file(s): no_such_edits.yaml"),
     (("-p", "model_edits:=[1, 2]"), "planner: error: parameter 'model_edits' must be a file or a list of files, got [1, 2]"),
 ], ids=["rate", "model", "type", "warmup", "edits", "edits_type"])
 def test_bad_parameters_exit_2(tmp_path, args, expected):
@@ -288,7 +307,7 @@ def test_protocol_planner_recorder_end_to_end_and_bag_validate_agrees(tmp_path, 
     assert np.ptp(feet[:, 0]) > 0.1                                            # the right foot swings
     assert any(arrows) and all(len(a) <= 2 for a in arrows)                    # GRF arrows, one a foot at most
     assert bag_frames_figure(bag, tmp_path / "frames.png", instants).stat().st_size > 10_000
-    assert treadgait(["bag-validate", str(bag), "--json"]) == 0
+    assert treadgait(["bag-validate", str(bag), "--config", str(UNEDITED_CONFIG), "--json"]) == 0
     report = json.loads(capsys.readouterr().out)
     assert report["agrees"] and [r["belt_speed_mps"] for r in report["results"]] == list(CACHED)
     assert all(r["from_cache"] for r in report["results"])
@@ -325,7 +344,7 @@ def test_recorder_killed_mid_run_is_repaired_and_its_bag_validates(tmp_path, see
         assert reader.message_count == len(kept)
     assert [(m.topic, m.log_time_ns) for m in BagReader(bag).read_all()] == [(m.topic, m.log_time_ns) for m in kept]
     capsys.readouterr()
-    assert treadgait(["bag-validate", str(bag), "--json"]) == 0
+    assert treadgait(["bag-validate", str(bag), "--config", str(UNEDITED_CONFIG), "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["agrees"]
 
 
@@ -363,7 +382,7 @@ def test_a_ramp_to_an_uncached_gait_has_its_transition_solved_once_that_gait_is(
         assert planner.stop() == 0, planner.output()
     from treadgait_ros.planning import GaitService
     from treadgait_ros.problems.gait_transition import SpeedRamp
-    service = GaitService.from_files(intervals=INTERVALS, cache_folder=cache)
+    service = GaitService.from_files(UNEDITED_CONFIG, intervals=INTERVALS, cache_folder=cache)
     assert service.cached_transition(SpeedRamp(CACHED[0], 1.15, 1.0)) is not None
 
 
@@ -384,7 +403,7 @@ def test_ramp_plays_the_cached_transition_without_a_jump(tmp_path, seeded, capsy
     folder, model = seeded
     cache = tmp_path / "cache"
     shutil.copytree(folder, cache)
-    service = GaitService.from_files(intervals=INTERVALS, cache_folder=cache)
+    service = GaitService.from_files(UNEDITED_CONFIG, intervals=INTERVALS, cache_folder=cache)
     ramp = SpeedRamp(CACHED[0], CACHED[1], 1.0)
     plans = [service.cached(Surface("treadmill", v)) for v in CACHED]
     transition = predict_transition(service.predictor, ramp, plans[0], plans[1])
@@ -435,7 +454,7 @@ def test_ramp_plays_the_cached_transition_without_a_jump(tmp_path, seeded, capsy
     # bag-validate finds the transition by the planner's diagnostics: one window, from before
     # the ramp's stage began to after the ramp, with steady walking on both sides of it
     capsys.readouterr()
-    treadgait(["bag-validate", str(bag), "--json"])
+    treadgait(["bag-validate", str(bag), "--config", str(UNEDITED_CONFIG), "--json"])
     jumps = json.loads(capsys.readouterr().out)["playback_jumps"]
     t0 = min(m.log_time_ns for m in messages) * 1e-9
     (x,) = jumps["transitions"]

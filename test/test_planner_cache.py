@@ -36,7 +36,16 @@ def test_key_changes_with_settings_edits_and_model_content_not_with_speed_limits
     assert cache_key(settings.with_overrides(intervals=INTERVALS + 1)) != base
     assert cache_key(settings.with_overrides(tolerance=1e-5)) != base
     assert cache_key(settings, ModelEdits(mass_scale=1.1)) != base
-    assert cache_key(settings, ModelEdits()) == base
+    # the settings' model_edits key by what they edit: the same edits given, or their files
+    # copied elsewhere, key the same; the bundled model unedited keys as no edits
+    assert cache_key(settings, settings.read_edits()) == base
+    copies = []
+    for i, f in enumerate(settings.model_edits):
+        copies.append(tmp_path / f"edits_{i}.yaml")
+        copies[-1].write_bytes(f.read_bytes())
+    assert cache_key(settings.with_overrides(model_edits=tuple(copies))) == base
+    unedited = settings.with_overrides(model_edits=())
+    assert cache_key(unedited) != base and cache_key(settings, ModelEdits()) == cache_key(unedited)
     # contact edits name themselves; edits without them keep the keys they had before they existed
     assert cache_key(settings, ModelEdits(contact_stiffness_scale={"contactHeel_r": 0.5})) != base
     assert set(ModelEdits(mass_scale=1.1).identity()) == {"muscle_force_scale", "mass_scale"}

@@ -9,7 +9,7 @@ import pytest
 import yaml
 from rosbags.rosbag2 import Reader as RosbagsReader
 
-from conftest import COARSE_INTERVALS, COARSE_SPEED
+from conftest import COARSE_INTERVALS, COARSE_SPEED, UNEDITED_CONFIG
 from ros_env import REPO, node, probe, requires_msgs  # noqa: F401 (probe: fixture)
 from treadgait_ros.cli.main import main as treadgait
 from treadgait_ros.planning import SolutionCache
@@ -30,7 +30,7 @@ def cache_folder(tmp_path_factory, coarse_gait):
 
 def planner_params(tmp_path, cache_folder, **extra):
     path = tmp_path / "planner.yaml"
-    values = {"intervals": COARSE_INTERVALS, "cache_folder": str(cache_folder), **extra}
+    values = {"intervals": COARSE_INTERVALS, "cache_folder": str(cache_folder), "gait_config": str(UNEDITED_CONFIG), **extra}
     path.write_text(yaml.safe_dump({"/**": {"ros__parameters": values}}))
     return path
 
@@ -75,7 +75,7 @@ def test_two_suites_in_two_namespaces_record_only_their_own_messages(tmp_path, c
         statuses = {store.deserialize_cdr(m.data, m.type_name).schedule_name for m in messages
                     if m.topic == f"{ns}/treadmill/protocol_status"}
         assert statuses == {f"schedule of {ns}"}        # the other suite's protocol never got in
-        assert treadgait(["bag-validate", str(bag), "--json"]) == 0
+        assert treadgait(["bag-validate", str(bag), "--config", str(UNEDITED_CONFIG), "--json"]) == 0
         report = json.loads(capsys.readouterr().out)
         assert report["namespace"] == ns and report["agrees"] and report["solutions"] == 1
 

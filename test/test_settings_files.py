@@ -104,7 +104,10 @@ def test_the_paper_settings_change_bounds_costs_trunk_limits_and_ramps(tmp_path,
     assert settings == load_gait_settings(layered_parameters(config_dir() / "paper_gait.yaml", *GAIT))
     assert _changed(settings, default) == {"bounds", "cost_weights", "trunk_limits", "conditional_switch_width",
                                            "acceptable_tolerance", "warm_coarse_intervals", "coarse_stall_iterations",
-                                           "trunk_speed_exponent"}
+                                           "trunk_speed_exponent", "model_edits"}
+    assert settings.model_edits == () and settings.read_edits() is None   # the bundled model, as the paper's
+    assert [f.name for f in default.model_edits] == ["model_edits_compliant_tendons.yaml", "model_edits_heel_pads.yaml"]
+    assert all(f.parent == config_dir() for f in default.model_edits)   # found in config/ from any folder
     assert default.bounds["knee_angle_r"] == (-135.0, 0.0) and default.bounds["hip_flexion_l"] == (-30.0, 120.0)
     assert settings.bounds["knee_angle_r"] == (-50.0, 0.0) and settings.bounds["hip_flexion_l"] == (-10.0, 60.0)
     assert settings.bounds["lumbar"] == default.bounds["lumbar"]

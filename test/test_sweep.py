@@ -30,7 +30,7 @@ treadgait_sweep:
       plantarflexors: [soleus_r, gastroc_r, soleus_l, gastroc_l]
     strength:
       plantarflexors: [1.0, 0.8]
-    settings: {intervals: 8}
+    settings: {intervals: 8, model_edits: []}   # the bundled model unedited: the sweep machinery, not the model
 """
 ENV = dict(os.environ, RAY_USAGE_STATS_ENABLED="0", MPLBACKEND="Agg", TREADGAIT_THREADS="1")
 MEASURES = ("objective", "step_time_s", "step_length_m", "peak_vgrf_bw", "peak_hip_extension_deg", "iterations")
@@ -217,8 +217,9 @@ def test_the_same_sweep_through_address_gives_the_same_table(killed, head, tmp_p
 
 
 def test_a_failed_case_is_recorded_retried_and_never_stops_the_others(tmp_path):
-    capped = "settings: {intervals: 8, max_iterations: 2, strategy: {limited_memory_iterations: 1}}"
-    grid = GRID.replace("settings: {intervals: 8}", capped).replace("plantarflexors: [1.0, 0.8]", "plantarflexors: [1.0]")
+    capped = "settings: {intervals: 8, model_edits: [], max_iterations: 2, strategy: {limited_memory_iterations: 1}}"
+    grid = GRID.replace("settings: {intervals: 8, model_edits: []}", capped)
+    grid = grid.replace("plantarflexors: [1.0, 0.8]", "plantarflexors: [1.0]")
     out = tmp_path / "out"
     proc = treadgait("sweep", "--config", write_grid(tmp_path, grid), "--out", out, "--workers", 2, "--json")
     stdout, stderr = proc.communicate(timeout=300)
@@ -263,17 +264,18 @@ def test_a_case_whose_worker_dies_twice_fails_and_its_warm_neighbour_starts_cold
     (("belt_speeds: [1.0, 1.2]", "belt_speeds: [1.0, 2.5]"), "2.5"),
     (("belt_speeds: [1.0, 1.2]", "belt_speeds: []"), "empty grid: sweep belt_speeds is empty"),
     (("plantarflexors: [1.0, 0.8]", "plantarflexors: []"), "empty grid: sweep strength.plantarflexors is empty"),
-    (("settings: {intervals: 8}", "settings: {intervalls: 8}"), "intervalls"),
+    (("{intervals: 8,", "{intervalls: 8,"), "intervalls"),
     (("belt_speeds: [1.0, 1.2]", "belt_speeds: [[1.0, 1.2]]"), "[1.0, 1.2]"),
-    (("settings: {intervals: 8}", "settings: {intervals: 8}\n    edits: {shoe: {contact_stiffness_scale: {heel_r: 0.5}}}"),
+    (("model_edits: []}", "model_edits: []}\n    edits: {shoe: {contact_stiffness_scale: {heel_r: 0.5}}}"),
      "heel_r"),
-    (("settings: {intervals: 8}", "settings: {intervals: 8}\n    edits: {shoe: {contact_stifness_scale: {contactHeel_r: 0.5}}}"),
+    (("model_edits: []}", "model_edits: []}\n    edits: {shoe: {contact_stifness_scale: {contactHeel_r: 0.5}}}"),
      "contact_stifness_scale"),
-    (("settings: {intervals: 8}", "settings: {intervals: 8}\n    edits: {achilles: {compliant_tendons: [achilles_r]}}"),
+    (("model_edits: []}", "model_edits: []}\n    edits: {achilles: {compliant_tendons: [achilles_r]}}"),
      "achilles_r"),
-    (("settings: {intervals: 8}", "settings: {intervals: 8}\n    edits: {achilles: {compliant_tendons: all}}"),
+    (("model_edits: []}", "model_edits: []}\n    edits: {achilles: {compliant_tendons: all}}"),
      "compliant_tendons must be a list"),
-    (("settings: {intervals: 8}", "settings: {intervals: 8}\n    edits: {one_side: {compliant_tendons: [soleus_r]}}"),
+    (("model_edits: []}",   # on the bundled model unedited: rigid tendons
+      "model_edits: []}\n    edits: {one_side: {compliant_tendons: [soleus_r]}}"),
      "both or neither of soleus_l and soleus_r"),
 ])
 def test_bad_grids_are_refused_before_any_solve(tmp_path, capsys, change, named):
@@ -304,13 +306,19 @@ def test_named_edits_carry_contact_edits_into_their_cases():
     edits = {c.edit.name: c.edit.edits for c in plan.cases}
     assert edits["shoe"].contact_stiffness_scale == {"contactHeel_r": 0.5, "contactHeel_l": 0.5}
     assert edits["weak"].contact_stiffness_scale == {} and edits["weak"].muscle_force_scale == {"soleus_r": 0.5}
+    # each after the settings' model_edits (config/gait.yaml: compliant tendons, then heel pads)
+    default = plan.settings.read_edits()
+    assert default.contact_dissipation_scale and len(edits["weak"].compliant_tendons) == 18
+    assert edits["weak"].contact_dissipation_scale == edits["shoe"].contact_dissipation_scale == \
+        default.contact_dissipation_scale
+    assert edits["weak"].tendon_strain == default.tendon_strain
 
 
 def test_named_edits_make_tendons_compliant_and_the_table_lists_them(tmp_path):
     """compliant_tendons takes muscles, groups or [all]; each case's edits name every compliant
     muscle, and the table's compliant_tendons column lists them ("none" for rigid tendons)."""
     achilles = ["gastroc_l", "gastroc_r", "soleus_l", "soleus_r"]
-    plan = plan_sweep({"belt_speeds": [1.2], "settings": {"intervals": 8},
+    plan = plan_sweep({"belt_speeds": [1.2], "settings": {"intervals": 8, "model_edits": []},   # rigid tendons
                        "muscle_groups": {"plantarflexors": ["soleus_r", "gastroc_r", "soleus_l", "gastroc_l"]},
                        "edits": {"rigid": {}, "achilles": {"compliant_tendons": ["plantarflexors"],
                                                            "tendon_strain": {"plantarflexors": 0.1}},

@@ -11,7 +11,7 @@ import sys
 import numpy as np
 import pytest
 
-from conftest import COARSE_SPEED
+from conftest import COARSE_SPEED, UNEDITED_CONFIG
 from treadgait_ros.errors import InputError
 from treadgait_ros.metrics.asymmetry import side_measures
 from treadgait_ros.metrics.gait import StrideData
@@ -180,6 +180,7 @@ def test_split_measures_reach_the_json(tmp_path, coarse_gait):
     write_solution(coarse_gait[2].half, half)
     run = subprocess.run([sys.executable, "-m", "treadgait_ros.cli.main", "predict", "--belt-speed", "1.0",
                           "--right-belt-speed", "1.0", "--intervals", str(coarse_gait[0].intervals),
+                          "--config", str(UNEDITED_CONFIG),
                           "--guess", str(half), "--out", str(tmp_path / "out"), "--json"],
                          capture_output=True, text=True)
     assert run.returncode == 0, run.stderr

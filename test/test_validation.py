@@ -124,7 +124,7 @@ def validated(tmp_path_factory):
     return out, proc
 
 
-def test_validate_writes_its_report_figures_and_predictions(validated):
+def test_validate_writes_its_report_figures_and_predictions(validated, repo):
     out, proc = validated
     assert proc.returncode == 0, proc.stderr[-2000:]
     report = json.loads(proc.stdout)
@@ -145,8 +145,11 @@ def test_validate_writes_its_report_figures_and_predictions(validated):
     assert all(len(t["predicted"]) == 1 for t in report["trends"].values())   # over 0.8 and 1.2 only
     assert all(0.0 < x < 20.0 for x in report["reference_rmse"]["rmse_deg"].values())
     assert "| peak_knee_flexion_deg |" in (out / "validation.md").read_text()
-    assert report["model_file"].endswith("2D_gait.osim") and report["model_edits"] is None
-    assert "2D_gait.osim, unedited." in (out / "validation.md").read_text()
+    # the default model: config/gait.yaml's model_edits, compliant tendons then heel pads
+    defaults = ModelEdits.from_yamls([repo / "config" / "model_edits_compliant_tendons.yaml",
+                                      repo / "config" / "model_edits_heel_pads.yaml"])
+    assert report["model_file"].endswith("2D_gait.osim") and report["model_edits"] == defaults.as_dict()
+    assert f"2D_gait.osim, edits {edits_summary(defaults.as_dict())}" in (out / "validation.md").read_text()
 
 
 def test_the_report_names_the_edits_that_change_the_model(repo):

@@ -80,8 +80,15 @@ def layered_parameters(paths, file_name: str, node: str) -> dict:
     if paths is None or isinstance(paths, (str, Path)):
         paths = [] if paths is None else [paths]
     for path in paths:
-        path = Path(path)
-        if not path.is_file() and not path.is_absolute() and (config_dir() / path).is_file():
-            path = config_dir() / path
+        path = config_file(path)
         params = merged_parameters(params, load_parameters(path, node), str(path))
     return params
+
+
+def config_file(path: str | Path) -> Path:
+    """A settings file's path: as given, else the file of that name in the package's config
+    folder (when there is one there); as given when neither exists, for the reader to name."""
+    path = Path(path).expanduser()
+    if not path.is_file() and not path.is_absolute() and (config_dir() / path).is_file():
+        return config_dir() / path
+    return path

@@ -63,7 +63,6 @@ from treadgait_msgs.srv import SolveGait
 
 from treadgait_ros.collocation.transcription import max_intervals
 from treadgait_ros.errors import InputError, TreadgaitError
-from treadgait_ros.models import ModelEdits
 from treadgait_ros.models.naming import speed_path, value_path
 from treadgait_ros.graph import (BELT_SPEED_TOPIC, DESCRIPTION_TOPIC, DIAGNOSTICS_TOPIC, GRF_BW_TOPICS,
                                  GRF_MARKERS_TOPIC, GRF_TOPICS, INCLINE_TOPIC, JOINT_STATES_TOPIC, PROTOCOL_STATUS_TOPIC,
@@ -99,12 +98,12 @@ def _model_file(value: str) -> Path:
     return path if path.is_file() else DATA_DIR / value
 
 
-def _edits_files(value) -> list[str]:
-    """The model_edits parameter as a list of files: one file, a list of them, or empty."""
+def _edits_files(value) -> tuple[str, ...]:
+    """The model_edits parameter as files: one file, a list of them, or empty ("": none)."""
     files = [value] if isinstance(value, str) else value
     if not isinstance(files, list) or not all(isinstance(f, str) for f in files):
         raise InputError(f"parameter 'model_edits' must be a file or a list of files, got {value!r}")
-    return [f for f in files if f]
+    return tuple(f for f in files if f)
 
 
 class PlannerNode(Node):
@@ -113,10 +112,11 @@ class PlannerNode(Node):
     def __init__(self):
         super().__init__("planner")
         model_file = declare(self, "model_file", "", ".osim model (path or under treadgait_ros/data); empty: gait.yaml's")
-        edits_files = declare(self, "model_edits", "", "model edits YAML (models.ModelEdits), or a list of them "
-                              "applied in order (as repeated --edits); empty: none", any_type=True)
         gait = declare_gait_settings(self, "[lower, upper] m/s of admissible commands (run time: at once)",
                                      dynamic=True)
+        edits_files = declare(self, "model_edits", [str(f) for f in gait.model_edits] or "",
+                              "model edits YAMLs (models.ModelEdits; path or under config/) applied in order, or one; "
+                              "default: gait.yaml's model_edits; \"\": the model file unedited", any_type=True)
         intervals = declare(self, "intervals", gait.intervals, "mesh intervals of a half cycle (run time: next solve)",
                             low=1, high=max_intervals(), dynamic=True)
         tolerance = declare(self, "tolerance", gait.tolerance, "IPOPT tolerance (run time: next solve)",
@@ -131,9 +131,9 @@ class PlannerNode(Node):
                                        low=1.0, high=86400.0, dynamic=True)
         warmup = declare(self, "warmup_speed", 0.0, "m/s solved (or read from the cache) and played at startup; 0: none")
         settings = gait.with_overrides(intervals=intervals, tolerance=tolerance,
-                                       model_file=_model_file(model_file) if model_file else None)
-        edits = ModelEdits.from_yamls(_edits_files(edits_files))
-        self.service = GaitService(settings, edits, cache_folder)
+                                       model_file=_model_file(model_file) if model_file else None,
+                                       model_edits=_edits_files(edits_files))
+        self.service = GaitService(settings, cache_folder=cache_folder)
         warmup = self.service.surface(warmup, what="parameter 'warmup_speed'") if warmup else None
         self.model = self.service.model
 

@@ -59,10 +59,12 @@ def model_id(model_file: Path, edits: ModelEdits | None = None, switch_width: fl
 
 
 def cache_key(settings: GaitSettings, edits: ModelEdits | None = None) -> str:
-    """Hex key (24 digits) of everything but the speed that determines a solution."""
-    facts = {k: v for k, v in asdict(settings).items() if k not in _SOLUTION_INDEPENDENT}
+    """Hex key (24 digits) of everything but the speed that determines a solution: the model's
+    edits (None: the settings' model_edits files') by what they edit, not by file paths."""
+    facts = {k: v for k, v in asdict(settings).items() if k not in _SOLUTION_INDEPENDENT + ("model_edits",)}
     facts["model_file"] = file_digest(settings.model_file)
     facts["reference_file"] = file_digest(settings.reference_file)
+    edits = edits if edits is not None else settings.read_edits()
     facts["edits"] = (edits or ModelEdits()).identity()
     facts["format"] = FORMAT
     text = json.dumps(facts, sort_keys=True, default=list)
@@ -124,7 +126,8 @@ class CacheEntry:
 
 
 class SolutionCache:
-    """Entries of one (model, edits, settings) key under `folder` (created on first write)."""
+    """Entries of one (model, edits, settings) key under `folder` (created on first write);
+    edits None: the settings' model_edits'."""
 
     def __init__(self, folder: str | Path, settings: GaitSettings, edits: ModelEdits | None = None):
         self.key = cache_key(settings, edits)

@@ -74,8 +74,10 @@ class GaitService:
 
     def __init__(self, settings: GaitSettings, edits: ModelEdits | None = None,
                  cache_folder: str | Path | None = None, model=None, predictor: GaitPredictor | None = None):
-        """model: the loaded model of settings.model_file and edits (None: loaded here);
-        predictor: one of that model whose settings differ from these in speed_limits at most."""
+        """edits: the model's edits (None: those of settings.model_edits, if any); model: the
+        loaded model of settings.model_file and edits (None: loaded here); predictor: one of that
+        model whose settings differ from these in speed_limits at most."""
+        edits = edits if edits is not None else settings.read_edits()
         self.settings, self.edits = settings, edits
         self.model = model if model is not None else settings.load_model(edits)
         self.model_id = model_id(settings.model_file, edits, settings.conditional_switch_width)
@@ -87,13 +89,14 @@ class GaitService:
     def from_files(cls, config: str | Path | Sequence[str | Path] | None = None, model_file: str | Path | None = None,
                    edits_file: str | Path | Sequence[str | Path] | None = None,
                    cache_folder: str | Path | None = None, **overrides) -> GaitService:
-        """From gait settings YAMLs laid in order over config/gait.yaml (None: that file alone), a model file and
-        model edits YAMLs applied in order (ModelEdits.from_yamls) replacing its defaults, and settings overrides
-        (None values keep the file's)."""
-        settings = load_gait_settings(layered_parameters(config, "gait.yaml", "treadgait_gait")).with_overrides(
-            model_file=Path(model_file) if model_file else None, **overrides)
+        """From gait settings YAMLs laid in order over config/gait.yaml (None: that file alone), a model file,
+        model edits YAMLs applied in order after the settings' model_edits, and settings overrides (None values
+        keep the file's)."""
+        settings = load_gait_settings(layered_parameters(config, "gait.yaml", "treadgait_gait"))
         files = [edits_file] if isinstance(edits_file, (str, Path)) else edits_file or []
-        return cls(settings, ModelEdits.from_yamls(files), cache_folder)
+        settings = settings.with_overrides(model_file=Path(model_file) if model_file else None,
+                                           model_edits=settings.model_edits + tuple(files), **overrides)
+        return cls(settings, cache_folder=cache_folder)
 
     def with_settings(self, **overrides) -> GaitService:
         """A service with some settings changed (checked; InputError names a bad value). The

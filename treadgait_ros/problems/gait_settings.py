@@ -13,7 +13,7 @@ from treadgait_ros.models import Model, ModelEdits, load_model
 from treadgait_ros.models.passive_torques import PassiveJoint
 from treadgait_ros.problems.gait_strategy import COLD_ORIGINS, check_starts
 from treadgait_ros.problems.surface import SurfaceKind
-from treadgait_ros.settings import DATA_DIR, default_parameters
+from treadgait_ros.settings import DATA_DIR, config_file, default_parameters
 
 
 # terms of the predictive objective (config/gait.yaml `cost`), each integrated over the half
@@ -42,6 +42,7 @@ class GaitSettings:
     No field has a default here: config/gait.yaml holds them (load_gait_settings)."""
 
     model_file: Path
+    model_edits: tuple[Path, ...]   # model edits YAMLs applied to model_file in order (ModelEdits.from_yamls)
     reference_file: Path
     scheme: str
     intervals: int
@@ -98,9 +99,15 @@ class GaitSettings:
         return out
 
     def load_model(self, edits: ModelEdits | None = None) -> Model:
-        """model_file with `edits`, its conditional path points ramped over
+        """model_file with `edits` (None: model_edits'), its conditional path points ramped over
         conditional_switch_width: the model a predictor of these settings takes."""
-        return load_model(self.model_file, edits, self.conditional_switch_width)
+        return load_model(self.model_file, edits if edits is not None else self.read_edits(),
+                          self.conditional_switch_width)
+
+    def read_edits(self) -> ModelEdits | None:
+        """The edits of the model_edits files, applied in order (None: no file); InputError
+        naming a missing or malformed file."""
+        return ModelEdits.from_yamls(self.model_edits)
 
     @property
     def coarse_mesh(self) -> int | None:
@@ -134,6 +141,10 @@ class GaitSettings:
     def check(self) -> None:
         """InputError naming the first bad value."""
         check_intervals(self.intervals)
+        object.__setattr__(self, "model_edits", _edits_files(self.model_edits))
+        missing = [str(f) for f in self.model_edits if not f.is_file()]
+        if missing:
+            raise InputError(f"model_edits: no such model edits file(s): {', '.join(missing)}")
         for name in ("tolerance", "constraint_tolerance", "conditional_switch_width"):
             v = getattr(self, name)
             if not (np.isfinite(v) and v > 0):
@@ -229,6 +240,13 @@ def _resolve(path: str) -> Path:
     return p if p.is_absolute() or p.exists() else DATA_DIR / p
 
 
+def _edits_files(value) -> tuple[Path, ...]:
+    """model_edits: a list of YAML files (as given, else in the package's config folder)."""
+    if not isinstance(value, (list, tuple)) or not all(isinstance(f, (str, Path)) and str(f) for f in value):
+        raise InputError(f"gait settings: model_edits must be a list of model edits YAML files, got {value!r}")
+    return tuple(config_file(f) for f in value)
+
+
 def load_gait_settings(params: dict | None = None) -> GaitSettings:
     """Parse the ros__parameters of config/gait.yaml (the package's by default)."""
     params = params if params is not None else default_parameters("gait.yaml", "treadgait_gait")
@@ -241,6 +259,7 @@ def load_gait_settings(params: dict | None = None) -> GaitSettings:
             bounds[name] = tuple(float(v) for v in pair)
         settings = GaitSettings(
             model_file=_resolve(params["model_file"]),
+            model_edits=params["model_edits"],   # checked: a list of files
             reference_file=_resolve(params["reference_file"]),
             scheme=str(params["scheme"]),
             intervals=int(params["intervals"]),

@@ -83,7 +83,10 @@ class CaseStore:
         folder.mkdir(parents=True, exist_ok=True)
         for note in folder.glob(ATTEMPT_NOTE.format(n="*")):
             note.unlink()
-        write_atomic(folder / "settings.yaml", yaml.safe_dump({GAIT_NODE: {"ros__parameters": self.plan.parameters}}))
+        # the case's whole model edits are in edits.yaml (the settings' model_edits followed by
+        # the sweep's), so that `predict --config settings.yaml --edits edits.yaml` applies them once
+        parameters = {**self.plan.parameters, "model_edits": []}
+        write_atomic(folder / "settings.yaml", yaml.safe_dump({GAIT_NODE: {"ros__parameters": parameters}}))
         write_atomic(folder / "edits.yaml", yaml.safe_dump({EDITS_NODE: {"ros__parameters": case.edit.edits.as_dict()}}))
         return folder
 

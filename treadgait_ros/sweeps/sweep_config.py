@@ -37,12 +37,13 @@ from treadgait_ros.settings import default_parameters, load_parameters, merged_p
 YAML_NODE = "treadgait_sweep"
 GAIT_NODE = "treadgait_gait"
 KEYS = ("belt_speeds", "surfaces", "muscle_groups", "strength", "mass_scale", "edits", "settings", "starts")
-UNEDITED = "unedited"
+UNEDITED = "unedited"   # a case of no sweep edit: the settings' model (its model_edits) as it is
 
 
 @dataclass(frozen=True, eq=False)
 class SweepEdit:
-    """One model edit of the grid: a readable name and its ModelEdits (muscle names expanded,
+    """One model edit of the grid: a readable name and its ModelEdits (the settings' model_edits
+    followed by the sweep's: muscle names expanded,
     factors of 1 left out, so an edit of nothing is the unedited model; compliant_tendons every
     muscle whose tendon is compliant in the edited model, `all` and groups expanded). Each is
     one object of the plan (compared by identity)."""
@@ -117,9 +118,9 @@ def _named_edit(name: str, spec: dict, groups: dict) -> ModelEdits:
                       **{what: _mapping(spec, what) for what in SCALE_MAPS[1:]})
 
 
-def _edits(params: dict, model: ModelSpec) -> tuple[SweepEdit, ...]:
-    """Named edits x strength axes x mass axis, each checked against the model's muscles and
-    contacts."""
+def _edits(params: dict, model: ModelSpec, base: ModelEdits | None) -> tuple[SweepEdit, ...]:
+    """Named edits x strength axes x mass axis, each after the settings' own edits `base` (None:
+    none) and checked against the model's muscles and contacts."""
     muscles = [m.name for m in model.muscles]
     groups = _mapping(params, "muscle_groups")
     for group, members in groups.items():
@@ -133,7 +134,7 @@ def _edits(params: dict, model: ModelSpec) -> tuple[SweepEdit, ...]:
         axes.append([(f"mass={float(m):g}", ModelEdits(mass_scale=m)) for m in _list(params, "mass_scale", None)])
     out, seen = [], {}
     for combo in itertools.product(named, *axes):
-        edits = ModelEdits()
+        edits = base or ModelEdits()
         for _, part in combo:
             edits = edits.merged(part)
         edits = replace(edits, muscle_force_scale={m: f for m, f in edits.muscle_force_scale.items() if f != 1.0})
@@ -190,6 +191,6 @@ def plan_sweep(params: dict) -> SweepPlan:
             raise InputError(f"sweep belt speed {speed!r}: split belts (a speed per belt) do not exist yet")
     speeds = tuple(sorted({service.surface(v, kind, what="sweep belt speed").speed
                            for v in raw for kind in surfaces}))
-    edits = _edits(params, read_osim(settings.model_file))
+    edits = _edits(params, read_osim(settings.model_file), service.edits)
     cases = tuple(SweepCase(e, kind, v) for e in edits for kind in surfaces for v in speeds)
     return SweepPlan(gait, settings, edits, surfaces, speeds, cases)
