@@ -7,6 +7,9 @@
 # Results in ${OUT:-out/demo}: bag/ (open bag/*.mcap in Foxglove: 3D panel, /robot_description,
 # frame "treadmill"), gait.png, timeline.png, validation.txt and the nodes' logs.
 #   INTERVALS   planner mesh intervals (default 50, the validated mesh: about 4 minutes on 2 cores)
+#   GAIT_CONFIG gait settings laid over config/gait.yaml for the planner, its compile and the bag's
+#               validation (default config/unedited_model.yaml: the bundled model unedited, whose cold
+#               gait fits the demo's time; empty: config/gait.yaml's default model, whose does not: README)
 #   CACHE       planner solution cache (default $OUT/cache; delete it to solve everything again)
 #   LIVE_VIEW   set to 1 to serve the topics to Foxglove while it runs (ws://127.0.0.1:${LIVE_PORT:-8765})
 #   SKIP_SETUP  set to 1 to skip scripts/setup.sh (the compile of the planner's problems still runs)
@@ -19,6 +22,7 @@ cd "$(dirname "$0")/.."
 OUT=${OUT:-out/demo}
 INTERVALS=${INTERVALS:-50}
 CACHE=${CACHE:-$OUT/cache}
+GAIT_CONFIG=${GAIT_CONFIG-config/unedited_model.yaml}
 SCHEDULE=${SCHEDULE:-speeds_0.7_1.2_1.8.yaml}
 IFS=';' read -r -a SPEEDS <<< "${GAITS:-0.700 m/s;1.200 m/s;1.800 m/s}"   # the gaits of the schedule's stages
 SOLVE_TIMEOUT=${SOLVE_TIMEOUT:-600}   # s after the schedule's end to wait for the last gait
@@ -27,12 +31,13 @@ source scripts/ros_env.sh
 export MPLBACKEND=Agg
 mkdir -p "$OUT"
 # the planner's problems compiled to C once per machine (about 70 s on 2 cores; instant when done)
-.venv/bin/treadgait compile ${COMPILE_FLAGS:-} | tee "$OUT/compile.log"
+.venv/bin/treadgait compile ${GAIT_CONFIG:+--config "$GAIT_CONFIG"} ${COMPILE_FLAGS:-} | tee "$OUT/compile.log"
 rm -rf "$OUT/bag"
 cat > "$OUT/planner_demo.yaml" <<EOF
 /**/planner:
   ros__parameters:
     intervals: $INTERVALS
+    gait_config: "$GAIT_CONFIG"
     cache_folder: $CACHE
     warmup_speed: ${SPEEDS[0]%% m/s}   # the first stage's gait is ready (and the solver built) before the belt starts
     live_view: $([ "${LIVE_VIEW:-0}" = 1 ] && echo true || echo false)
@@ -83,5 +88,5 @@ fi
 sleep 2   # a few seconds of the last gait's playback
 stop_all
 tail -1 "$OUT/recorder.log"
-.venv/bin/treadgait bag-validate "$OUT/bag" --plots "$OUT" | tee "$OUT/validation.txt"
+.venv/bin/treadgait bag-validate "$OUT/bag" ${GAIT_CONFIG:+--config "$GAIT_CONFIG"} --plots "$OUT" | tee "$OUT/validation.txt"
 echo "[demo] results in $OUT: bag/ (Foxglove, layout config/foxglove/treadgait.json), gait.png, timeline.png, frames.png, validation.txt"

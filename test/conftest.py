@@ -20,7 +20,7 @@ os.environ.setdefault("TREADGAIT_COMPILE", "off")
 COARSE_INTERVALS = 8
 # config/gait.yaml on the bundled model unedited: the settings of coarse_gait, and the --config
 # and gait_config of the CLI calls and nodes that use it (the file says why)
-UNEDITED_CONFIG = REPO / "test" / "data" / "unedited_model.yaml"
+UNEDITED_CONFIG = REPO / "config" / "unedited_model.yaml"
 COARSE_SPEED = 1.0   # m/s, treadmill
 # the test files of minutes, longest first (as measured on 2026-12-24): scripts/test.sh runs each
 # file on one worker (--dist loadfile) in this order, so that the two workers finish together;
@@ -52,7 +52,7 @@ def shared() -> Path:
 
 
 def unedited_settings():
-    """config/gait.yaml with test/data/unedited_model.yaml laid over it: the bundled model unedited."""
+    """config/gait.yaml with config/unedited_model.yaml laid over it: the bundled model unedited."""
     return load_gait_settings(layered_parameters(UNEDITED_CONFIG, "gait.yaml", "treadgait_gait"))
 
 
